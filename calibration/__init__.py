@@ -1,0 +1,1 @@
+"""Sampling plans, campaign runner and surrogate fitting; writes artifacts that `rom` loads."""

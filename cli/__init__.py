@@ -1,0 +1,1 @@
+"""The `partrom` command line: parses, converts units, calls rom or fullmodels, prints."""
