@@ -1,0 +1,81 @@
+"""Entry point of the ``partrom`` command.
+
+Subcommands are the modules of :mod:`cli.commands` (see its docstring). ``main`` turns the
+errors of partrom into exit codes: 2 for bad arguments (:class:`cli.errors.UsageError`, or any
+``ValueError`` raised while checking input), 3 for out-of-domain queries, 1 for other failures;
+never a traceback.
+"""
+import argparse
+import importlib
+import json
+import pkgutil
+import sys
+
+from . import commands
+from .errors import OutOfDomainError, UsageError
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse exits 2 on bad usage already; make its message one line and JSON-aware."""
+
+    def error(self, message):
+        _fail(2, message, json_mode="--json" in sys.argv[1:])
+
+
+def _fail(code, message, json_mode=False):
+    message = " ".join(str(message).split())
+    if json_mode:
+        print(json.dumps({"error": message, "exit_code": code}))
+    print(f"partrom: error: {message}", file=sys.stderr)
+    sys.exit(code)
+
+
+def build_parser():
+    from rom._version import __version__
+
+    parser = _Parser(
+        prog="partrom",
+        description="Design equations and surrogates for particle-laden flows, "
+        "validated against full solvers.",
+    )
+    parser.add_argument("--version", action="version", version=f"partrom {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"{commands.__name__}.{info.name}")
+        p = sub.add_parser(
+            module.NAME,
+            help=module.HELP,
+            description=getattr(module, "DESCRIPTION", module.HELP),
+            epilog=getattr(module, "EPILOG", None),
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+        module.add_args(p)
+        p.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    json_mode = bool(getattr(args, "json", False))
+    try:
+        return int(args._run(args) or 0)
+    except (UsageError, OutOfDomainError) as exc:
+        _fail(exc.exit_code, exc, json_mode)
+    except ValueError as exc:
+        # partrom's solvers raise ValueError naming the bad value and its accepted range.
+        _fail(2, exc, json_mode)
+    except KeyboardInterrupt:
+        _fail(130, "interrupted", json_mode)
+    except Exception as exc:  # a failure of ours: one line, never a traceback
+        _fail(1, f"{type(exc).__name__}: {exc}", json_mode)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
