@@ -1,1 +1,79 @@
+"""Verification cases: a computed number next to a reference from outside the code.
 
+A case is a function ``case(level) -> list[CaseResult]`` registered under a name with
+:func:`register`. ``level`` is ``"fast"`` (the resolutions the test suite uses) or ``"full"``
+(the resolutions the README's validation table reports); tolerances are the same at both levels.
+Case modules live in this package and are imported by :func:`load_cases`.
+"""
+from __future__ import annotations
+
+import importlib
+import math
+import pkgutil
+from dataclasses import asdict, dataclass, field
+
+LEVELS = ("fast", "full")
+CASES: dict = {}
+
+
+@dataclass
+class CaseResult:
+    """One checked number (or a small dict of numbers keyed by a parameter)."""
+
+    name: str
+    parameters: dict
+    computed: object
+    reference: object
+    rel_error: float
+    tolerance: float
+    source: str
+    passed: bool = field(default=False)
+    details: dict = field(default_factory=dict)
+
+    def to_json(self):
+        d = asdict(self)
+        return d
+
+
+def result(name, parameters, computed, reference, tolerance, source, details=None):
+    """Build a :class:`CaseResult`, computing the relative error (max over dict entries)."""
+    if isinstance(computed, dict):
+        errs = [abs(computed[k] - reference[k]) / abs(reference[k]) for k in reference]
+        rel = max(errs)
+    else:
+        rel = abs(computed - reference) / abs(reference)
+    passed = bool(math.isfinite(rel) and rel <= tolerance)
+    return CaseResult(name, parameters, computed, reference, float(rel), float(tolerance), source,
+                      passed, details or {})
+
+
+def register(name):
+    def deco(fn):
+        if name in CASES:
+            raise ValueError(f"verification case {name!r} registered twice")
+        CASES[name] = fn
+        return fn
+    return deco
+
+
+def load_cases():
+    """Import every case module of this package (each registers its cases)."""
+    for info in pkgutil.iter_modules(__path__):
+        if not info.name.startswith("_"):
+            importlib.import_module(f"{__name__}.{info.name}")
+    return CASES
+
+
+def run_cases(names=None, level="fast"):
+    cases = load_cases()
+    if level not in LEVELS:
+        raise ValueError(f"level must be one of {LEVELS}, got {level!r}")
+    names = list(cases) if not names else list(names)
+    unknown = [n for n in names if n not in cases]
+    if unknown:
+        raise ValueError(f"unknown verification case(s) {', '.join(unknown)}; "
+                         f"valid cases are: {', '.join(sorted(cases))}")
+    out = []
+    for n in names:
+        out.extend(cases[n](level))
+    return out

@@ -1,0 +1,48 @@
+"""partrom verify: run the verification cases of the full models."""
+NAME = "verify"
+HELP = "run verification cases of the full models against analytic/published references"
+DESCRIPTION = HELP + """
+
+Each case prints the computed value, the reference, the relative error, the tolerance,
+pass/fail and the reference's source. Exit 0 if every case passes, 1 otherwise."""
+EPILOG = """examples:
+  partrom verify                       # every case at the fast (test-suite) resolutions
+  partrom verify duct-poiseuille --json
+  partrom verify --level full          # resolutions of the README validation table"""
+
+
+def add_args(p):
+    p.add_argument("cases", nargs="*", metavar="CASE", help="case names (default: all)")
+    p.add_argument("--level", choices=("fast", "full"), default="fast",
+                   help="resolution level (default: fast)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def _fmt(v):
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k}: {_fmt(x)}" for k, x in v.items()) + "}"
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return str(v)
+
+
+def run(args):
+    import json
+
+    from fullmodels.verification import run_cases
+
+    results = run_cases(args.cases, level=args.level)
+    if args.json:
+        keys = ("name", "parameters", "computed", "reference", "rel_error", "tolerance",
+                "passed", "source")
+        print(json.dumps({"cases": [{k: getattr(r, k) for k in keys} for r in results]}))
+    else:
+        for r in results:
+            status = "PASS" if r.passed else "FAIL"
+            print(f"{status} {r.name} {_fmt(r.parameters)}\n"
+                  f"     computed {_fmt(r.computed)}  reference {_fmt(r.reference)}  "
+                  f"rel.err {r.rel_error:.2e} (tol {r.tolerance:.1e})\n"
+                  f"     source: {r.source}")
+        n_ok = sum(r.passed for r in results)
+        print(f"{n_ok} passed, {len(results) - n_ok} failed")
+    return 0 if all(r.passed for r in results) else 1
