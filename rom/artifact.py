@@ -1,0 +1,209 @@
+"""Surrogate artifacts: JSON metadata + ``.npz`` arrays, checksummed, never pickled.
+
+An artifact named ``NAME`` is the pair ``NAME.json`` + ``NAME.npz`` in one directory. The JSON
+holds (keys are stable; new keys may be appended):
+
+``format_version``  integer, :data:`FORMAT_VERSION` when written; a newer one is refused
+``name``            artifact name, e.g. ``"migration"``, ``"pump-peristaltic"``
+``kind``            evaluator family (``"migration_surface"``, ``"pump_correlation"``, ...)
+``model``           full-model entry point that produced the data (``"module:function"``)
+``model_version``   version string of that model
+``domain``          ``{input: {"lo": float, "hi": float, "units": str, "log": bool}}``
+``campaign_hash``   hash of the campaign records the fit used
+``package_version`` partrom version that wrote it
+``fit_errors``      ``{metric: float}`` holdout / cross-validation errors
+``created``         ISO-8601 UTC creation time
+``npz_sha256``      sha256 of the ``.npz`` file's bytes
+``arrays``          ``{array name: [shape, dtype]}`` inventory (checked on load)
+``params``          evaluator hyper-parameters (plain JSON)
+
+Loading (:func:`load_artifact`) verifies the checksum and the inventory, opens the ``.npz``
+with ``allow_pickle=False`` and raises :class:`~rom.errors.ArtifactError` (a ``ValueError``) on
+anything wrong. The writer lives in :mod:`calibration.artifact_writer`.
+"""
+import hashlib
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .errors import ArtifactError, ArtifactNotFound
+
+FORMAT_VERSION = 1
+REQUIRED_KEYS = ("format_version", "name", "kind", "model", "model_version", "domain",
+                 "campaign_hash", "package_version", "fit_errors", "created", "npz_sha256",
+                 "arrays")
+SHIPPED_DIR = Path(__file__).resolve().parent / "artifacts"
+# env override for the directory of default artifacts (tests, site installs)
+ARTIFACT_DIR_ENV = "PARTROM_ARTIFACT_DIR"
+
+
+def sha256_file(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def artifact_paths(path, name=None):
+    """(json_path, npz_path) for ``path`` = ``X.json``, ``X.npz``, the stem ``X``, or a
+    directory holding ``NAME.json`` (or exactly one ``*.json``)."""
+    p = Path(path)
+    if p.is_dir():
+        if name is not None and (p / f"{name}.json").exists():
+            stem = p / name
+        else:
+            cands = sorted(q for q in p.glob("*.json") if (q.with_suffix(".npz")).exists())
+            if len(cands) != 1:
+                raise ArtifactNotFound(
+                    f"artifact directory {str(p)!r} must hold exactly one NAME.json + NAME.npz "
+                    f"pair (found {len(cands)}); pass the .json path instead")
+            stem = cands[0].with_suffix("")
+    elif p.suffix in (".json", ".npz"):
+        stem = p.with_suffix("")
+    else:
+        stem = p
+    return stem.with_name(stem.name + ".json"), stem.with_name(stem.name + ".npz")
+
+
+@dataclass(frozen=True)
+class Artifact:
+    """A loaded artifact: ``meta`` (the JSON dict), ``arrays`` (name -> ndarray), ``path``."""
+
+    meta: dict
+    arrays: dict = field(repr=False)
+    path: str = ""
+
+    @property
+    def name(self):
+        return self.meta["name"]
+
+    @property
+    def kind(self):
+        return self.meta["kind"]
+
+    @property
+    def id(self):
+        """Short identifier printed with every answer: ``NAME@<first 12 hex of npz sha256>``."""
+        return f"{self.meta['name']}@{self.meta['npz_sha256'][:12]}"
+
+    @property
+    def domain(self):
+        return self.meta["domain"]
+
+    @property
+    def fit_errors(self):
+        return self.meta["fit_errors"]
+
+    @property
+    def params(self):
+        return self.meta.get("params", {})
+
+
+def load_artifact(path, name=None, kind=None):
+    """Load and verify an artifact (see the module docstring for the checks).
+
+    ``name``/``kind``, when given, must match the metadata. Raises
+    :class:`~rom.errors.ArtifactNotFound` if the files are missing and
+    :class:`~rom.errors.ArtifactError` if they cannot be trusted.
+    """
+    import numpy as np
+
+    json_path, npz_path = artifact_paths(path, name)
+    if not json_path.exists() or not npz_path.exists():
+        missing = [str(q) for q in (json_path, npz_path) if not q.exists()]
+        raise ArtifactNotFound(f"artifact file(s) missing: {', '.join(missing)}")
+    try:
+        meta = json.loads(json_path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ArtifactError(f"artifact metadata {str(json_path)!r} is not valid JSON "
+                            f"(corrupt or truncated): {exc}") from None
+    if not isinstance(meta, dict):
+        raise ArtifactError(f"artifact metadata {str(json_path)!r} is not a JSON object")
+    version = meta.get("format_version")
+    if not isinstance(version, int) or isinstance(version, bool):
+        raise ArtifactError(f"artifact {str(json_path)!r} has no integer format_version")
+    if version > FORMAT_VERSION:
+        raise ArtifactError(
+            f"artifact {str(json_path)!r} has format_version {version}, newer than this "
+            f"partrom reads ({FORMAT_VERSION}); upgrade partrom or regenerate the artifact")
+    if version < 1:
+        raise ArtifactError(f"artifact {str(json_path)!r} has invalid format_version {version}")
+    missing = [k for k in REQUIRED_KEYS if k not in meta]
+    if missing:
+        raise ArtifactError(f"artifact {str(json_path)!r} lacks metadata keys: {', '.join(missing)}")
+    if name is not None and meta["name"] != name:
+        raise ArtifactError(f"artifact {str(json_path)!r} is named {meta['name']!r}, expected {name!r}")
+    if kind is not None and meta["kind"] != kind:
+        raise ArtifactError(f"artifact {str(json_path)!r} is of kind {meta['kind']!r}, expected {kind!r}")
+    digest = sha256_file(npz_path)
+    if digest != meta["npz_sha256"]:
+        raise ArtifactError(
+            f"artifact arrays {str(npz_path)!r} fail the checksum (sha256 {digest[:12]}..., "
+            f"metadata says {str(meta['npz_sha256'])[:12]}...): corrupt, truncated or replaced")
+    arrays = {}
+    try:
+        with np.load(npz_path, allow_pickle=False) as z:
+            for key in z.files:
+                arrays[key] = z[key]
+    except ValueError as exc:  # object arrays need pickle: refused
+        raise ArtifactError(f"artifact arrays {str(npz_path)!r} refused: {exc}") from None
+    except Exception as exc:  # zipfile.BadZipFile, OSError, EOFError...
+        raise ArtifactError(f"artifact arrays {str(npz_path)!r} unreadable "
+                            f"({type(exc).__name__}: {exc})") from None
+    inventory = meta["arrays"]
+    if set(inventory) != set(arrays):
+        raise ArtifactError(f"artifact {str(npz_path)!r} arrays {sorted(arrays)} do not match the "
+                            f"metadata inventory {sorted(inventory)}")
+    for key, (shape, dtype) in inventory.items():
+        a = arrays[key]
+        if list(a.shape) != list(shape) or str(a.dtype) != dtype:
+            raise ArtifactError(f"artifact array {key!r} has shape {a.shape} dtype {a.dtype}, "
+                                f"metadata says {tuple(shape)} {dtype}")
+        if a.dtype.kind == "O":
+            raise ArtifactError(f"artifact array {key!r} is an object array; refused")
+        a.setflags(write=False)
+    return Artifact(meta=meta, arrays=arrays, path=str(json_path))
+
+
+def default_artifact_dir():
+    return Path(os.environ.get(ARTIFACT_DIR_ENV) or SHIPPED_DIR)
+
+
+def default_artifact(name, kind=None):
+    """The shipped artifact ``NAME`` (``rom/artifacts/NAME.json`` + ``.npz``, or under
+    ``$PARTROM_ARTIFACT_DIR``). Raises :class:`~rom.errors.ArtifactNotFound` with the command
+    that regenerates it if there is none."""
+    d = default_artifact_dir()
+    if not (d / f"{name}.json").exists():
+        raise ArtifactNotFound(
+            f"no shipped artifact {name!r} yet; run partrom calibrate {name}")
+    return load_artifact(d / f"{name}.json", name=name, kind=kind)
+
+
+_CACHE = {}
+
+
+def resolve_artifact(artifact, name, kind):
+    """``artifact`` may be an :class:`Artifact`, a path, or ``None`` (the shipped default)."""
+    if isinstance(artifact, Artifact):
+        if artifact.kind != kind:
+            raise ArtifactError(f"artifact {artifact.id} is of kind {artifact.kind!r}, expected {kind!r}")
+        return artifact
+    if artifact is None:
+        json_path = default_artifact_dir() / f"{name}.json"
+    else:
+        json_path, _ = artifact_paths(artifact)
+    try:
+        st = json_path.stat()
+        stamp = (str(json_path.resolve()), st.st_mtime_ns, st.st_size)
+    except OSError:
+        stamp = None
+    key = (name, kind, stamp)
+    hit = _CACHE.get(key) if stamp is not None else None
+    if hit is not None:
+        return hit
+    art = default_artifact(name, kind) if artifact is None else load_artifact(artifact, kind=kind)
+    _CACHE[key] = art
+    return art
