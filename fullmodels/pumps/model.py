@@ -1,0 +1,269 @@
+"""Colloidal micro-pump full model: FCM resistance problems over a pump period (seed 000 §3-4).
+
+At each phase point t_k the bead positions and target velocities come from
+:mod:`fullmodels.pumps.kinematics`; the FCM layer (:mod:`fullmodels.fcm`, SPEC §1) solves the resistance
+problem (prescribed velocity components met, the other components force-free, every bead torque-free and
+free to rotate). From the nodal velocity field we take
+
+    Q(t) = (1/L1) int_Omega u1 dV                                              (mean flux)
+
+which, with x1 periodic and div u = 0, equals the flux through every cross-section; for a Q2-Q1 solution
+the flux through a single plane is only weakly conserved, the volume average is the mean over all planes.
+
+Period averages use uniform phase points over the symmetry window of the kinematics (T/2 peristaltic,
+T/4 gear; see kinematics docstring) - the trapezoidal rule on a periodic integrand.
+
+Normalisations (seed 000 §3): Q* = Q/(a^3 w), F* = F/(6 pi mu w a^2), V* = V/(a w).
+Power (seed §3 "integral average of the product of the absolute values of the required forces ... and the
+particle velocity"): P*_abs = < sum_n sum_i |F*_i(n)| |V*_i(n)| >_t, summed over beads and prescribed
+components i; efficiency = 6 |<Q*>| / P*_abs. We also report the mechanical power P*_dot = < sum_n F*.V* >
+(the dissipation, >= 0 since beads are torque-free) and efficiency_power = 6 |<Q*>| / P*_dot.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import replace
+
+import numpy as np
+
+from .kinematics import UM, GearKinematics, PeristalticKinematics
+
+#: Target element edge length per resolution level (m). sigma1 = a/sqrt(pi) = 0.846 µm for a = 1.5 µm,
+#: so sigma1/h = 0.56 (coarse), 0.85 (medium), 1.13 (fine), 1.41 (xfine).
+RESOLUTIONS = {"coarse": 1.5 * UM, "medium": 1.0 * UM, "fine": 0.75 * UM, "xfine": 0.6 * UM}
+
+DESIGNS = ("peristaltic", "gear")
+WALL_RULES = ("truncate", "renormalise")
+
+_SOLVER_CACHE = {}
+
+
+def cells_for(lengths, h, periodic=(True, False, False)):
+    """Cells per axis for target element size ``h``: ceil(L/h), at least 2 (and even on x1 so that the
+    T/2 mirror symmetry of the x2 grid is exact - x2, x3 cell counts are symmetric about the centre by
+    construction of a uniform grid)."""
+    cells = []
+    for L, p in zip(lengths, periodic):
+        n = max(2, int(math.ceil(L / h - 1e-9)))
+        cells.append(n)
+    return tuple(cells)
+
+
+def resolution_h(resolution, radius):
+    """Element size for a resolution name, scaled with the bead radius (levels are defined at a = 1.5 µm)."""
+    if resolution not in RESOLUTIONS:
+        raise ValueError(f"resolution={resolution!r} out of range: must be one of {', '.join(RESOLUTIONS)}")
+    return RESOLUTIONS[resolution] * (radius / (1.5 * UM))
+
+
+def build_kinematics(params):
+    """Kinematics from a params dict (SI): design, width, radius, frequency, parasitic_x3, height, index_base,
+    gear_spacing, gear_height."""
+    design = params.get("design", "peristaltic")
+    if design not in DESIGNS:
+        raise ValueError(f"design={design!r} out of range: must be one of {', '.join(DESIGNS)}")
+    common = dict(width=float(params.get("width", 4 * UM)), radius=float(params.get("radius", 1.5 * UM)),
+                  frequency=float(params.get("frequency", 1.0)))
+    if design == "peristaltic":
+        kw = dict(common, parasitic_x3=float(params.get("parasitic_x3", 0.0)),
+                  index_base=int(params.get("index_base", 0)))
+        if params.get("height") is not None:
+            kw["height"] = float(params["height"])
+        return PeristalticKinematics(**kw)
+    if float(params.get("parasitic_x3", 0.0)) != 0.0:
+        raise ValueError("parasitic_x3 applies to the peristaltic design only (got design='gear')")
+    kw = dict(common)
+    for src, dst in (("gear_spacing", "spacing"), ("gear_height", "height"), ("gear_gap", "gear_gap"),
+                     ("gear_clearance", "clearance"), ("length", "length")):
+        if params.get(src) is not None:
+            kw[dst] = float(params[src])
+    return GearKinematics(**kw)
+
+
+def build_mesh(kin, resolution, cavity="none"):
+    """The FEM mesh of the pump channel at a resolution level (see RESOLUTIONS)."""
+    from fullmodels.fem.mesh import BoxMesh
+
+    ch = kin.channel
+    h = resolution_h(resolution, kin.radius)
+    if cavity not in (None, "none"):
+        from .gear_mesh import lobed_channel_mesh   # mapped hexahedra (gear pump cavity)
+
+        return lobed_channel_mesh(kin, h, cavity=cavity)
+    return BoxMesh(lengths=ch.lengths, cells=cells_for(ch.lengths, h, ch.periodic), periodic=ch.periodic,
+                   origin=ch.origin)
+
+
+def get_solver(mesh, viscosity, tol=1e-8):
+    """A StokesSolver for ``mesh``, built once per (mesh, viscosity, tol) in this process (AMG reused)."""
+    from fullmodels.fem.stokes import StokesSolver
+
+    key = (repr(mesh), float(viscosity), float(tol))
+    s = _SOLVER_CACHE.get(key)
+    if s is None:
+        if len(_SOLVER_CACHE) >= 4:
+            _SOLVER_CACHE.pop(next(iter(_SOLVER_CACHE)))
+        s = StokesSolver(mesh, viscosity, tol=tol)
+        _SOLVER_CACHE[key] = s
+    return s
+
+
+def node_volume_weights(mesh, chunk=8192):
+    """``int phi_i dV`` for every Q2 node, from the element quadrature data (works on mapped meshes)."""
+    out = np.zeros(mesh.n_nodes)
+    for s in range(0, mesh.n_elements, chunk):
+        e = np.arange(s, min(s + chunk, mesh.n_elements))
+        _, w = mesh.element_quadrature(e)
+        phi, _ = mesh.basis_at_quadrature(e)
+        np.add.at(out, mesh.velocity_dofs[e].ravel(), (w @ phi).ravel())
+    return out
+
+
+def _fcm_system(solver, radius, dipole, wall_rule):
+    try:
+        from fullmodels.fcm import FCMSystem
+    except ImportError as exc:  # the FCM layer is built by another helper; never fake it
+        raise RuntimeError(f"the FCM layer fullmodels.fcm is not available: {exc}") from exc
+    return FCMSystem(solver, radius, dipole=dipole, wall_rule=wall_rule)
+
+
+def run_pump(params):
+    """Run one pump configuration over its symmetry window; returns the result record (dict, SI + normalised).
+
+    params (SI): design ('peristaltic'|'gear'), width, radius, frequency (Hz), viscosity (Pa s),
+    resolution ('coarse'|'medium'|'fine'|'xfine'), phases (int >= 1), dipole (bool), wall_rule
+    ('truncate'|'renormalise'), parasitic_x3 (peristaltic), height (peristaltic channel height, default
+    6 µm), index_base (0: the paper's n = 0..5), cavity ('none'|'figure8', gear), gear_spacing,
+    gear_height, solver_tol, keep_field (bool: return the t = 0 nodal velocity under '_field').
+    """
+    t_wall = time.perf_counter()
+    p = dict(params)
+    kin = build_kinematics(p)
+    resolution = p.get("resolution", "coarse")
+    phases = int(p.get("phases", 16))
+    viscosity = float(p.get("viscosity", 1e-3))
+    if not (np.isfinite(viscosity) and viscosity > 0):
+        raise ValueError(f"viscosity={viscosity!r} out of range: must be > 0 Pa s")
+    dipole = bool(p.get("dipole", True))
+    wall_rule = p.get("wall_rule", "truncate")
+    if wall_rule not in WALL_RULES:
+        raise ValueError(f"wall_rule={wall_rule!r} out of range: must be one of {', '.join(WALL_RULES)}")
+    cavity = p.get("cavity", "none") if kin.design == "gear" else "none"
+    tol = float(p.get("solver_tol", 1e-8))
+
+    mesh = build_mesh(kin, resolution, cavity=cavity)
+    t_setup = time.perf_counter()
+    solver = get_solver(mesh, viscosity, tol=tol)
+    setup_s = time.perf_counter() - t_setup
+    fcm = _fcm_system(solver, kin.radius, dipole, wall_rule)
+    nw = node_volume_weights(mesh)
+    L1 = kin.channel.lengths[0]
+
+    a, w, mu = kin.radius, kin.omega, viscosity
+    q_scale, f_scale, v_scale = a ** 3 * w, 6 * np.pi * mu * w * a ** 2, a * w
+    times = kin.phase_times(phases)
+    mask = kin.prescribed()
+    N = kin.n_beads
+    Q = np.zeros(phases)
+    F = np.zeros((phases, N, 3))
+    V = np.zeros((phases, N, 3))
+    VT = np.zeros((phases, N, 3))
+    Om = np.zeros((phases, N, 3))
+    stokes_its, stresslet_its, n_solves = 0, 0, 0
+    field0 = None
+    solve_s = 0.0
+    for k, t in enumerate(times):
+        y, vt = kin.positions(t), kin.velocities(t)
+        t0 = time.perf_counter()
+        r = fcm.resistance(y, vt, prescribed=mask)
+        solve_s += time.perf_counter() - t0
+        u = np.asarray(r.velocity_field)
+        Q[k] = float(nw @ u[:, 0]) / L1
+        F[k], V[k], VT[k] = r.forces, r.velocities, vt
+        Om[k] = r.angular_velocities
+        stokes_its += int(np.sum(getattr(r, "stokes_iterations", 0) or 0))
+        stresslet_its += int(np.sum(getattr(r, "stresslet_iterations", 0) or 0))
+        n_solves += int(getattr(r, "n_solves", 0) or 0)
+        if k == 0 and p.get("keep_field"):
+            field0 = u.copy()
+
+    Qs = Q / q_scale
+    Fs = F / f_scale
+    Vs = V / v_scale
+    VTs = VT / v_scale
+    Qmean = float(Qs.mean())
+    p_abs = float(np.mean(np.sum(np.abs(Fs) * np.abs(VTs) * mask, axis=(1, 2))))
+    p_dot = float(np.mean(np.sum(Fs * Vs, axis=(1, 2))))
+    vt_scale = float(np.abs(VTs[np.broadcast_to(mask, VTs.shape)]).max())
+    track = float(np.abs((Vs - VTs)[np.broadcast_to(mask, VTs.shape)]).max() / vt_scale)
+    Q_si = Qmean * q_scale
+    rec = {
+        "design": kin.design,
+        "width_m": kin.width,
+        "height_m": kin.height,
+        "length_m": kin.channel.lengths[0],
+        "radius_m": a,
+        "frequency_Hz": kin.frequency,
+        "omega_rad_per_s": w,
+        "viscosity_Pa_s": mu,
+        "dipole": dipole,
+        "wall_rule": wall_rule,
+        "resolution": resolution,
+        "cells": list(mesh.cells),
+        "element_size_m": list(mesh.h) if hasattr(mesh, "h") else None,
+        "sigma1_over_h": float(a / math.sqrt(math.pi) / max(mesh.h)) if hasattr(mesh, "h") else None,
+        "n_dofs": int(mesh.n_dofs),
+        "phases": phases,
+        "window_over_T": kin.symmetry_fraction,
+        "t_s": times.tolist(),
+        "Q_t_over_a3omega": Qs.tolist(),
+        "Q_over_a3omega": Qmean,
+        "Q_t0_over_a3omega": float(Qs[0]),
+        "Q_m3_per_s": Q_si,
+        "Q_nl_per_h": Q_si * 1e12 * 3600.0,
+        "forces_over_6pimuomegaa2": Fs.tolist(),
+        "F1max": float(np.abs(Fs[..., 0]).max()),
+        "F2max": float(np.abs(Fs[..., 1]).max()),
+        "F3max": float(np.abs(Fs[..., 2]).max()),
+        "power_abs": p_abs,
+        "power_dot": p_dot,
+        "efficiency": 6 * abs(Qmean) / p_abs if p_abs > 0 else float("nan"),
+        "efficiency_power": 6 * abs(Qmean) / p_dot if p_dot > 0 else float("nan"),
+        "omega_t0": (Om[0, :, 2] / w).tolist(),
+        "angular_velocity_t0_over_omega": (Om[0] / w).tolist(),
+        "velocity_tracking_error": track,
+        "stokes_iterations": stokes_its,
+        "stresslet_iterations": stresslet_its,
+        "n_stokes_solves": n_solves,
+        "setup_time_s": setup_s,
+        "solve_time_s": solve_s,
+        "wall_time_s": time.perf_counter() - t_wall,
+    }
+    if kin.design == "peristaltic":
+        rec["parasitic_x3"] = kin.parasitic_x3
+        rec["index_base"] = kin.index_base
+    else:
+        rec["gear_spacing_m"] = kin.spacing
+        rec["cavity"] = cavity
+    if field0 is not None:
+        rec["_field"] = field0
+        rec["_mesh"] = mesh
+    return rec
+
+
+def run_point(params: dict) -> dict:
+    """Pure-function entry point for calibration: params -> result record (JSON-serialisable dict).
+
+    Same params as :func:`run_pump`; private entries (keys starting with '_') are dropped.
+    """
+    rec = run_pump({k: v for k, v in params.items() if k != "keep_field"})
+    return {k: v for k, v in rec.items() if not k.startswith("_")}
+
+
+def sweep_widths(params, widths):
+    """Run ``run_point`` for each width (m); returns the list of records."""
+    out = []
+    for W in widths:
+        out.append(run_point(dict(params, width=float(W))))
+    return out

@@ -1,0 +1,80 @@
+"""Figures of the pump model in the seed's style (matplotlib, Agg): Q(t), forces vs 2t/T, width sweep."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_record(rec, path):
+    """Q(t)/(a^3 w) and F1, F2 / (6 pi mu w a^2) of every bead against 2t/T (seed figs. 3, 5, 6, 10-12)."""
+    plt = _plt()
+    T = 1.0 / rec["frequency_Hz"]
+    x = 2 * np.asarray(rec["t_s"]) / T
+    F = np.asarray(rec["forces_over_6pimuomegaa2"])
+    fig, ax = plt.subplots(3, 1, figsize=(6.5, 8), sharex=True)
+    ax[0].plot(x, rec["Q_t_over_a3omega"], "o-", ms=3)
+    ax[0].axhline(rec["Q_over_a3omega"], ls="--", c="k", lw=0.8,
+                  label=f"mean {rec['Q_over_a3omega']:.4f}")
+    ax[0].set_ylabel(r"$Q/(a^3\omega)$")
+    ax[0].legend(fontsize=8)
+    for i, lab in ((1, r"$F_1/(6\pi\mu\omega a^2)$"), (2, r"$F_2/(6\pi\mu\omega a^2)$")):
+        for n in range(F.shape[1]):
+            ax[i].plot(x, F[:, n, i - 1], "-", lw=1, label=f"bead {n}")
+        ax[i].set_ylabel(lab)
+    ax[1].legend(fontsize=7, ncol=3)
+    ax[2].set_xlabel(r"$2t/T$ (symmetry window)")
+    fig.suptitle(f"{rec['design']} pump, W = {rec['width_m'] * 1e6:g} µm, {rec['resolution']}, "
+                 f"dipole {'on' if rec['dipole'] else 'off'}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_sweep(records, path):
+    """Mean Q, F1max, F2max and efficiency against channel width (seed figs. 7-8, 13)."""
+    plt = _plt()
+    W = np.array([r["width_m"] for r in records]) * 1e6
+    fig, ax = plt.subplots(1, 3, figsize=(11, 3.5))
+    ax[0].plot(W, [abs(r["Q_over_a3omega"]) for r in records], "o-")
+    ax[0].set_ylabel(r"$|\langle Q\rangle|/(a^3\omega)$")
+    ax[1].plot(W, [r["F1max"] for r in records], "s-", label="F1max")
+    ax[1].plot(W, [r["F2max"] for r in records], "^-", label="F2max")
+    ax[1].set_ylabel(r"$F/(6\pi\mu\omega a^2)$")
+    ax[1].legend(fontsize=8)
+    ax[2].plot(W, [r["efficiency"] for r in records], "o-")
+    ax[2].set_ylabel(r"$6Q/|FV|$")
+    for a in ax:
+        a.set_xlabel("channel width W (µm)")
+    fig.suptitle(f"{records[0]['design']} pump width sweep ({records[0]['resolution']})", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def write_vtk(rec, path):
+    """Write the t = 0 velocity field (nodal u) of a record run with keep_field=True to a VTU file."""
+    import meshio
+
+    mesh, u = rec["_mesh"], rec["_field"]
+    try:
+        from fullmodels.fem import io as _io   # H1's exporter, if present
+        if hasattr(_io, "write_vtu"):
+            return _io.write_vtu(path, mesh, {"velocity": u})
+    except ImportError:
+        pass
+    pts = mesh.node_coordinates()
+    # Q2 nodes as a point cloud with 27-node hexahedra where the element is not wrapped periodically
+    dofs = np.asarray(mesh.velocity_dofs)
+    corner = [0, 2, 8, 6, 18, 20, 26, 24]     # local Q2 indices of the 8 vertices (x fastest, 3x3x3)
+    cells = dofs[:, corner]
+    span = np.ptp(pts[cells][:, :, 0], axis=1)
+    cells = cells[span < 0.5 * mesh.lengths[0]]
+    meshio.write(path, meshio.Mesh(pts, [("hexahedron", cells)], point_data={"velocity": np.asarray(u)}))
