@@ -1,0 +1,461 @@
+"""Calibration campaigns: run a full model over a plan, one atomic record per point, resumable.
+
+A :class:`Campaign` is (model entry point ``"module:function"``, model version, points,
+resolution). Each point is one pure call ``fn(params)`` -- or ``fn(params, resolution=...)``
+when the campaign has a resolution -- returning a dict of JSON scalars (numbers, strings,
+booleans, short lists) and numpy arrays.
+
+Layout on disk (``out``)::
+
+    out/campaign.json          name, model, model_version, resolution, point keys
+    out/records/KEY.json       one finished point: params, scalar outputs, array inventory
+    out/records/KEY.npz        its arrays, if any (written before the JSON, checksummed in it)
+
+``KEY`` is a content hash of (params, model entry point, model version, resolution)
+(:func:`point_key`), so the same point at the same resolution of the same model version is
+computed once, whatever plan asked for it. A record exists iff its JSON exists: files are
+written to a temp name in the same directory, fsync'ed and renamed (``os.replace``). A campaign
+killed at any moment (SIGKILL included) loses at most the points in flight; ``resume=True``
+removes leftover ``.tmp-*`` files and skips the keys already on disk. Records are written by the
+coordinating process, so workers (local processes or dask workers) need no shared filesystem.
+
+Execution: ``workers=0`` runs in-process (debugging), ``workers=N`` a local
+``concurrent.futures.ProcessPoolExecutor`` of N processes (default 1), ``scheduler=ADDRESS`` an
+existing dask.distributed scheduler, ``dask_local=N`` a dask ``LocalCluster`` of N single-thread
+worker processes (``pip install partrom[distributed]``). Progress goes to stderr, only on a TTY.
+"""
+import hashlib
+import importlib
+import json
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .artifact_writer import atomic_write_json, atomic_write_npz
+
+CAMPAIGN_FILE = "campaign.json"
+RECORDS_DIR = "records"
+
+
+def import_entry_point(entry):
+    """``"package.module:function"`` -> the callable."""
+    if not isinstance(entry, str) or entry.count(":") != 1:
+        raise ValueError(f"entry point {entry!r} must look like 'package.module:function'")
+    mod, fn = entry.split(":")
+    try:
+        module = importlib.import_module(mod)
+    except ImportError as exc:
+        raise ValueError(f"entry point {entry!r}: cannot import module {mod!r} ({exc})") from None
+    try:
+        obj = module
+        for part in fn.split("."):
+            obj = getattr(obj, part)
+    except AttributeError:
+        raise ValueError(f"entry point {entry!r}: module {mod!r} has no {fn!r}") from None
+    if not callable(obj):
+        raise ValueError(f"entry point {entry!r} is not callable")
+    return obj
+
+
+def model_version_of(entry):
+    """The version a model declares: ``fn.model_version`` or its module's ``MODEL_VERSION``."""
+    fn = import_entry_point(entry)
+    v = getattr(fn, "model_version", None)
+    if v is None:
+        v = getattr(sys.modules[fn.__module__], "MODEL_VERSION", None)
+    if v is None:
+        raise ValueError(f"model {entry!r} declares no version: set {fn.__name__}.model_version "
+                         f"or MODEL_VERSION in its module, or pass model_version explicitly")
+    return str(v)
+
+
+def _canonical(obj):
+    return json.dumps(_plain(obj), sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+def _plain(x):
+    if isinstance(x, dict):
+        return {str(k): _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    if isinstance(x, np.generic):
+        return x.item()
+    return x
+
+
+def point_key(params, model, model_version, resolution=None):
+    """Content hash (24 hex) of the point: canonical JSON of params (floats by ``repr``, exact),
+    model entry point, model version and resolution."""
+    blob = _canonical({"params": params, "model": model, "model_version": str(model_version),
+                       "resolution": resolution})
+    return hashlib.sha256(blob.encode("utf-8")).hexdigest()[:24]
+
+
+@dataclass(frozen=True)
+class Campaign:
+    """What to run. ``points`` is a list of ``{name: float}`` dicts (see :mod:`calibration.plans`)."""
+
+    name: str
+    model: str
+    points: tuple
+    model_version: str = None
+    resolution: object = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "points", tuple(_plain(dict(p)) for p in self.points))
+        if self.model_version is None:
+            object.__setattr__(self, "model_version", model_version_of(self.model))
+
+    def keys(self):
+        return [point_key(p, self.model, self.model_version, self.resolution) for p in self.points]
+
+
+@dataclass
+class Record:
+    key: str
+    params: dict
+    outputs: dict
+    arrays: dict = field(default_factory=dict)
+    meta: dict = field(default_factory=dict)
+
+
+@dataclass
+class CampaignResult:
+    out: str
+    keys: list
+    ran: list
+    skipped: list
+    failures: dict
+    elapsed_s: float
+
+    @property
+    def complete(self):
+        return not self.failures and len(self.ran) + len(self.skipped) == len(set(self.keys))
+
+
+# --------------------------------------------------------------------------- point execution
+_FN_CACHE = {}
+
+
+def evaluate_point(model, params, resolution=None):
+    """Run one point (in whatever process this is called); returns (outputs, seconds, worker).
+
+    Used by every executor; importable so that process pools and dask workers can call it.
+    """
+    fn = _FN_CACHE.get(model)
+    if fn is None:
+        fn = _FN_CACHE[model] = import_entry_point(model)
+    t0 = time.perf_counter()
+    out = fn(dict(params)) if resolution is None else fn(dict(params), resolution=resolution)
+    dt = time.perf_counter() - t0
+    if not isinstance(out, dict):
+        raise TypeError(f"model {model!r} returned {type(out).__name__}, expected a dict")
+    return out, dt, f"{os.uname().nodename}:{os.getpid()}"
+
+
+def _split_outputs(outputs):
+    scalars, arrays = {}, {}
+    for k, v in outputs.items():
+        if isinstance(v, np.ndarray) and v.ndim >= 1:
+            if v.dtype.kind == "O":
+                raise TypeError(f"output {k!r} is an object array; return numeric arrays")
+            arrays[k] = v
+        else:
+            v = _plain(v)
+            _canonical(v)  # raises on NaN/inf or non-JSON values
+            scalars[k] = v
+    return scalars, arrays
+
+
+def write_record(records_dir, key, params, outputs, campaign, elapsed, worker):
+    """Atomically write one record (npz first, then the JSON that commits it)."""
+    scalars, arrays = _split_outputs(outputs)
+    rec = {"key": key, "params": params, "outputs": scalars,
+           "model": campaign.model, "model_version": campaign.model_version,
+           "resolution": _plain(campaign.resolution), "elapsed_s": float(elapsed),
+           "worker": worker, "finished": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+           "arrays": {}, "npz_sha256": None}
+    if arrays:
+        from rom.artifact import sha256_file
+
+        npz = Path(records_dir) / f"{key}.npz"
+        clean = atomic_write_npz(npz, arrays)
+        rec["arrays"] = {k: [list(a.shape), str(a.dtype)] for k, a in clean.items()}
+        rec["npz_sha256"] = sha256_file(npz)
+    atomic_write_json(Path(records_dir) / f"{key}.json", rec)
+
+
+def read_record(path, with_arrays=True):
+    """Load one record JSON (+ npz, checksum-verified, ``allow_pickle=False``).
+
+    Raises ``ValueError`` if it is unreadable or inconsistent.
+    """
+    path = Path(path)
+    try:
+        rec = json.loads(path.read_text(encoding="utf-8"))
+        key, params, outputs = rec["key"], rec["params"], rec["outputs"]
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, KeyError, TypeError) as exc:
+        raise ValueError(f"record {str(path)!r} unreadable: {exc}") from None
+    arrays = {}
+    if rec.get("arrays"):
+        from rom.artifact import sha256_file
+
+        npz = path.with_suffix(".npz")
+        if not npz.exists() or sha256_file(npz) != rec.get("npz_sha256"):
+            raise ValueError(f"record {str(path)!r}: arrays missing or failing their checksum")
+        if with_arrays:
+            with np.load(npz, allow_pickle=False) as z:
+                arrays = {k: z[k] for k in z.files}
+    return Record(key=key, params=params, outputs=outputs, arrays=arrays, meta=rec)
+
+
+def load_records(out, keys=None, with_arrays=True):
+    """Records of campaign directory ``out`` (all, or those in ``keys``), sorted by key."""
+    rdir = Path(out) / RECORDS_DIR
+    paths = sorted(rdir.glob("*.json")) if rdir.exists() else []
+    wanted = None if keys is None else set(keys)
+    recs = []
+    for p in paths:
+        if p.name.startswith(".tmp-"):
+            continue
+        if wanted is not None and p.stem not in wanted:
+            continue
+        recs.append(read_record(p, with_arrays=with_arrays))
+    return recs
+
+
+def records_hash(records):
+    """sha256 over the records' keys and scalar outputs (and array checksums): the
+    ``campaign_hash`` stored in artifacts fitted from them."""
+    h = hashlib.sha256()
+    for r in sorted(records, key=lambda r: r.key):
+        h.update(_canonical({"k": r.key, "o": r.outputs, "a": r.meta.get("npz_sha256")}).encode())
+    return h.hexdigest()
+
+
+# --------------------------------------------------------------------------- progress
+class _Progress:
+    """A one-line progress indicator on stderr, shown only when stderr is a TTY."""
+
+    def __init__(self, total, label, enabled=None):
+        self.total, self.label, self.n, self.failed = total, label, 0, 0
+        self.t0 = time.perf_counter()
+        self.enabled = sys.stderr.isatty() if enabled is None else enabled
+
+    def update(self, failed=False):
+        self.n += 1
+        self.failed += bool(failed)
+        if not self.enabled:
+            return
+        dt = time.perf_counter() - self.t0
+        rate = self.n / dt if dt > 0 else 0.0
+        eta = (self.total - self.n) / rate if rate > 0 else float("nan")
+        fail = f", {self.failed} failed" if self.failed else ""
+        sys.stderr.write(f"\r{self.label}: {self.n}/{self.total}{fail}  {rate:.2f} pt/s  "
+                         f"eta {eta:.0f} s ")
+        sys.stderr.flush()
+
+    def close(self):
+        if self.enabled:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+
+
+# --------------------------------------------------------------------------- campaign runner
+def _prepare(campaign, out, resume):
+    out = Path(out)
+    rdir = out / RECORDS_DIR
+    rdir.mkdir(parents=True, exist_ok=True)
+    manifest_path = out / CAMPAIGN_FILE
+    keys = campaign.keys()
+    manifest = {"name": campaign.name, "model": campaign.model,
+                "model_version": campaign.model_version,
+                "resolution": _plain(campaign.resolution), "n_points": len(keys), "keys": keys,
+                "points": list(campaign.points)}
+    if manifest_path.exists():
+        try:
+            old = json.loads(manifest_path.read_text(encoding="utf-8"))
+        except (OSError, json.JSONDecodeError):
+            old = None
+        if old is not None and not resume:
+            raise ValueError(f"{str(out)!r} already holds campaign {old.get('name')!r}; pass "
+                             f"resume=True (--resume) to continue it or choose another directory")
+        if old is not None and (old.get("model"), old.get("model_version"), old.get("resolution")) \
+                != (campaign.model, campaign.model_version, manifest["resolution"]):
+            raise ValueError(
+                f"{str(out)!r} holds campaign {old.get('name')!r} of model {old.get('model')} "
+                f"version {old.get('model_version')} at resolution {old.get('resolution')!r}; "
+                f"it cannot be resumed as {campaign.model} version {campaign.model_version} at "
+                f"{campaign.resolution!r}")
+    elif not resume and any(rdir.glob("*.json")):
+        raise ValueError(f"{str(rdir)!r} already holds records; pass resume=True (--resume)")
+    # leftovers of writes interrupted mid-way are never records: remove them
+    for tmp in rdir.glob(".tmp-*"):
+        try:
+            tmp.unlink()
+        except OSError:
+            pass
+    atomic_write_json(manifest_path, manifest)
+    done = set()
+    for p in rdir.glob("*.json"):
+        try:
+            read_record(p, with_arrays=False)
+        except ValueError:
+            # cannot happen with atomic writes, but never trust a bad record: set it aside
+            os.replace(p, p.with_name(p.name + ".corrupt"))
+            continue
+        done.add(p.stem)
+    return rdir, keys, done
+
+
+def run_campaign(campaign, out, workers=1, scheduler=None, dask_local=None, resume=False,
+                 progress=None, max_in_flight=None):
+    """Run ``campaign`` into directory ``out``; returns a :class:`CampaignResult`.
+
+    A point whose model call raises is reported in ``result.failures`` (key -> message) and
+    written nowhere, so a later ``resume`` retries it. See the module docstring for executors.
+    """
+    if sum(x is not None for x in (scheduler, dask_local)) > 1:
+        raise ValueError("give at most one of scheduler= and dask_local=")
+    if workers is None or workers < 0:
+        raise ValueError(f"workers = {workers} must be >= 0")
+    t0 = time.perf_counter()
+    rdir, keys, done = _prepare(campaign, out, resume)
+    todo, seen = [], set()
+    for k, p in zip(keys, campaign.points):
+        if k in done or k in seen:
+            continue
+        seen.add(k)
+        todo.append((k, p))
+    skipped = sorted(set(keys) & done)
+    ran, failures = [], {}
+    bar = _Progress(len(todo), campaign.name, progress)
+
+    def finish(key, params, result=None, error=None):
+        if error is None:
+            outputs, dt, worker = result
+            try:
+                write_record(rdir, key, params, outputs, campaign, dt, worker)
+                ran.append(key)
+            except (TypeError, ValueError) as exc:
+                failures[key] = f"bad output: {exc}"
+        else:
+            failures[key] = f"{type(error).__name__}: {error}"
+        bar.update(failed=key in failures)
+
+    try:
+        if scheduler is not None or dask_local is not None:
+            _run_dask(todo, campaign, finish, scheduler, dask_local, max_in_flight)
+        elif workers == 0:
+            for key, params in todo:
+                try:
+                    res = evaluate_point(campaign.model, params, campaign.resolution)
+                except Exception as exc:  # the model's failure is a record of failure
+                    finish(key, params, error=exc)
+                else:
+                    finish(key, params, res)
+        else:
+            _run_pool(todo, campaign, finish, workers, max_in_flight)
+    finally:
+        bar.close()
+    return CampaignResult(out=str(out), keys=keys, ran=ran, skipped=skipped, failures=failures,
+                          elapsed_s=time.perf_counter() - t0)
+
+
+def _run_pool(todo, campaign, finish, workers, max_in_flight):
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    from concurrent.futures.process import BrokenProcessPool
+
+    window = max_in_flight or 2 * workers
+    it = iter(todo)
+    pending = {}
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        def submit_next():
+            for key, params in it:
+                fut = pool.submit(evaluate_point, campaign.model, params, campaign.resolution)
+                pending[fut] = (key, params)
+                return True
+            return False
+
+        while len(pending) < window and submit_next():
+            pass
+        while pending:
+            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in finished:
+                key, params = pending.pop(fut)
+                try:
+                    res = fut.result()
+                except BrokenProcessPool as exc:
+                    finish(key, params, error=exc)
+                    for f2, (k2, p2) in list(pending.items()):
+                        finish(k2, p2, error=exc)
+                    pending.clear()
+                    raise RuntimeError("a worker process died; completed points are saved, "
+                                       "rerun with --resume") from None
+                except Exception as exc:
+                    finish(key, params, error=exc)
+                else:
+                    finish(key, params, res)
+                submit_next()
+
+
+def _dask():
+    try:
+        import distributed
+    except ImportError:
+        raise RuntimeError("dask execution needs the 'distributed' extra: "
+                           "pip install 'partrom[distributed]'") from None
+    return distributed
+
+
+def _run_dask(todo, campaign, finish, scheduler, dask_local, max_in_flight):
+    distributed = _dask()
+    cluster = None
+    if scheduler is not None:
+        client = distributed.Client(scheduler)
+        nworkers = max(1, len(client.scheduler_info().get("workers", {})))
+    else:
+        if int(dask_local) < 1:
+            raise ValueError(f"dask_local = {dask_local} must be >= 1")
+        cluster = distributed.LocalCluster(n_workers=int(dask_local), threads_per_worker=1,
+                                           processes=True, dashboard_address=None)
+        client = distributed.Client(cluster)
+        nworkers = int(dask_local)
+    try:
+        window = max_in_flight or 2 * nworkers
+        it = iter(todo)
+        meta = {}
+        ac = distributed.as_completed()
+
+        def submit_next():
+            for key, params in it:
+                fut = client.submit(evaluate_point, campaign.model, params, campaign.resolution,
+                                    pure=False)
+                meta[fut.key] = (key, params)
+                ac.add(fut)
+                return True
+            return False
+
+        for _ in range(window):
+            if not submit_next():
+                break
+        for fut in ac:
+            key, params = meta.pop(fut.key)
+            try:
+                res = fut.result()
+            except Exception as exc:
+                finish(key, params, error=exc)
+            else:
+                finish(key, params, res)
+            fut.release()
+            submit_next()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

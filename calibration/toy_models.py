@@ -1,0 +1,70 @@
+"""Cheap analytic stand-ins for full models, FOR TESTS AND BENCHMARKS ONLY (no physics claim).
+
+They exercise the campaign engine, the fitters, the artifacts and the CLI end to end while the
+real full models (fullmodels.migration, fullmodels.pumps) are being written. Importable by
+worker processes and dask workers. Importing this module also registers the test-only campaigns
+``toy-migration`` and ``toy-pump`` in :mod:`calibration.registry`; the registry imports it when
+``PARTROM_CAMPAIGN_PLUGINS=calibration.toy_models`` is set.
+"""
+import math
+import time
+
+import numpy as np
+
+MODEL_VERSION = "toy-1"
+TOY_K = 20.0
+
+
+def analytic_v_y(y, z, beta, ca):
+    """A synthetic migration field with the square's symmetries (odd in y, even in z):
+
+    v_y = -K β³ Ca_e (1 + 0.1 ln(Ca_e/0.01)) d sin(π s/2) (1 + 0.3 t²),  s = y/d, t = z/d,
+    d = (1 - β)/2, and v_z(y, z) = v_y(z, y).
+    """
+    y, z, beta, ca = (np.asarray(a, dtype=float) for a in (y, z, beta, ca))
+    d = 0.5 * (1.0 - beta)
+    s, t = y / d, z / d
+    amp = TOY_K * beta ** 3 * ca * (1.0 + 0.1 * np.log(ca / 0.01))
+    return -amp * d * np.sin(0.5 * np.pi * s) * (1.0 + 0.3 * t * t)
+
+
+def analytic_migration(params, resolution=None):
+    """run_point for the toy migration campaign: params beta, ca, y, z -> v_y, v_z.
+
+    ``resolution`` = {"sleep": seconds} to make a point cost something (campaign tests).
+    Also returns a small array, to exercise the .npz half of records.
+    """
+    if resolution and resolution.get("sleep"):
+        time.sleep(float(resolution["sleep"]))
+    b, c, y, z = (float(params[k]) for k in ("beta", "ca", "y", "z"))
+    if resolution and resolution.get("fail_if_y_above") is not None \
+            and y > resolution["fail_if_y_above"]:
+        raise RuntimeError(f"toy failure at y = {y}")
+    vy = float(analytic_v_y(y, z, b, c))
+    vz = float(analytic_v_y(z, y, b, c))
+    return {"v_y": vy, "v_z": vz, "history": np.array([0.0, 0.5 * vy, vy])}
+
+
+analytic_migration.model_version = MODEL_VERSION
+
+
+def analytic_pump_curves(x):
+    """Synthetic pump curves of x = W/a: Q/(a³ω), efficiency, force coefficient F/(6πµωa²)."""
+    x = np.asarray(x, dtype=float)
+    lx = np.log(x)
+    q = -1.5 * np.exp(-0.5 * ((lx - math.log(2.7)) / 0.6) ** 2) - 0.2
+    eff = 0.05 * np.exp(-((lx - math.log(6.7)) ** 2) / 0.5)
+    force = 1.0 + 3.0 / x
+    return q, eff, force
+
+
+def analytic_pump(params, resolution=None):
+    """run_point for the toy pump campaign: params width_over_a -> the three curves."""
+    if resolution and resolution.get("sleep"):
+        time.sleep(float(resolution["sleep"]))
+    q, eff, force = analytic_pump_curves(float(params["width_over_a"]))
+    return {"Q_over_a3omega": float(q), "efficiency": float(eff),
+            "force_coefficient": float(force)}
+
+
+analytic_pump.model_version = MODEL_VERSION
