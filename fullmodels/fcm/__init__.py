@@ -1,1 +1,8 @@
+"""Force Coupling Method (seed 000 §2) on the finite-element Stokes solver of :mod:`fullmodels.fem`.
 
+Public API: :class:`FCMSystem` (``mobility``, ``resistance``), :class:`FCMResult`, :class:`LinearFlow`;
+analytic references in :mod:`fullmodels.fcm.theory`.
+"""
+from .system import FCMResult, FCMSystem, LinearFlow, MIN_SIGMA_OVER_H, STRESSLET_BASIS, WALL_RULES
+
+__all__ = ["FCMSystem", "FCMResult", "LinearFlow", "MIN_SIGMA_OVER_H", "STRESSLET_BASIS", "WALL_RULES"]
