@@ -157,7 +157,8 @@ def run_pump(params):
     solver = get_solver(mesh, viscosity, tol=tol)
     setup_s = time.perf_counter() - t_setup
     fcm = _fcm_system(solver, kin.radius, dipole, wall_rule)
-    nw = node_volume_weights(mesh)
+    nw = getattr(solver, "node_weights", None)
+    nw = node_volume_weights(mesh) if nw is None else nw
     L1 = kin.channel.lengths[0]
 
     a, w, mu = kin.radius, kin.omega, viscosity
