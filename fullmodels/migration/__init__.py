@@ -1,1 +1,7 @@
+"""Elastic-particle lateral migration in a square duct (seed 003, SPEC §3, issue 4).
 
+Public API: :func:`run_point` (calibration entry point), :func:`quasi_steady_velocity`,
+:func:`trajectory`, :class:`~fullmodels.migration.particle.ElasticParticle`,
+:class:`~fullmodels.migration.duct.SquareDuctFlow`. numba is imported by the kernels only.
+"""
+from .migration import WALLS, available_distance, quasi_steady_velocity, run_point, trajectory  # noqa: F401

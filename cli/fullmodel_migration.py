@@ -1,0 +1,114 @@
+"""`partrom fullmodel migration`: lateral migration of an elastic particle in a square duct (seed 003).
+
+Standard library only at module level; the full model is imported inside ``run``.
+"""
+import json
+
+_HELP = "lateral migration of an elastic (neo-Hookean) particle in square-duct Stokes flow"
+_DESCRIPTION = _HELP + """
+
+Lengths in units of the duct side H, velocities in the mean velocity u_mean = Q/H^2, times in
+H/u_mean (seed 003). beta = D_p/H, Ca = mu u_mean/(H G). The particle is a tetrahedral
+neo-Hookean ball coupled to the flow by Gaussian-regularised Stokeslets (a Kelvin-Voigt solid whose
+interior viscosity equals the fluid's). Point mode: quasi-steady migration velocity (mean of the
++Q and -Q runs) at (y, z) after the deformation transient. Trajectory mode: quasi-steady
+trajectory from the diagonal start point to 1% of the available distance and the focusing length.
+LIMITATION: no wall correction of the disturbance flow yet (walls enter through the undisturbed
+duct profile only); see docs/migration.md."""
+_EPILOG = """examples:
+  partrom fullmodel migration --beta 0.3 --ca 0.1 --y 0.2 --z 0.1 --json
+      # v_y ~ -8.8e-3 u_mean, v_z ~ -2.4e-3 u_mean (towards the axis), Taylor deformation ~0.32;
+      # ~10 s at the default 'medium' particle mesh (598 nodes)
+  partrom fullmodel migration --beta 0.3 --ca 0.1 --trajectory --start 0.9 --json
+      # L_focus_over_H: axial distance (in H) from 90% to 1% of the available diagonal distance"""
+
+SUBCOMMANDS = {"migration": (_HELP, _DESCRIPTION, _EPILOG)}
+
+
+def add_args(name, p):
+    p.add_argument("--beta", type=float, required=True, help="confinement D_p/H, in (0, 1)")
+    p.add_argument("--ca", type=float, required=True, help="elastic capillary number mu u/(H G) > 0")
+    p.add_argument("--y", type=float, help="particle centre y/H (|y| < 1/2 - beta/2)")
+    p.add_argument("--z", type=float, help="particle centre z/H (|z| < 1/2 - beta/2)")
+    p.add_argument("--trajectory", action="store_true",
+                   help="quasi-steady trajectory from the diagonal start point")
+    p.add_argument("--start", type=float, default=0.9,
+                   help="trajectory start as a fraction of the available distance (default 0.9)")
+    p.add_argument("--resolution", choices=("coarse", "medium", "fine", "xfine"), default=None,
+                   help="particle mesh: 305/598/1035/1646 nodes (default: medium for a point, "
+                        "coarse for a trajectory)")
+    p.add_argument("--dt", type=float, default=None, help="time step in H/u (default 0.02)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", metavar="PNG", help="write a plot (shape history or trajectory)")
+
+
+def _plot(path, out, trajectory):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5, 4))
+    if trajectory:
+        d = 0.5 - 0.5 * out["beta"]
+        ax.plot(out["z_path"], out["y_path"], "o-")
+        ax.plot([0, d, d], [d, d, 0], "k--", lw=0.8)
+        ax.set_xlabel("z/H")
+        ax.set_ylabel("y/H")
+        ax.set_aspect("equal")
+        ax.set_title(f"beta={out['beta']}, Ca={out['ca']}")
+    else:
+        for run, lab in zip(out["_runs"], ("+Q", "-Q")):
+            r = run["run"]
+            ax.plot(r.t, r.deformation, label=f"D {lab}")
+        ax.set_xlabel("t u/H")
+        ax.set_ylabel("Taylor deformation")
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def run(name, args):
+    from cli.errors import UsageError
+    from fullmodels.migration import migration as mig
+
+    mig.check_inputs(args.beta, args.ca)
+    if args.dt is not None and not args.dt > 0:
+        raise UsageError(f"--dt = {args.dt!r} is invalid; must be > 0")
+    if args.trajectory:
+        if args.y is not None or args.z is not None:
+            raise UsageError("--trajectory starts on the diagonal; do not give --y/--z with it")
+        out = mig.trajectory(args.beta, args.ca, start=args.start,
+                             resolution=args.resolution or "coarse", dt=args.dt)
+        res = dict(out)
+        res["y"] = out["y_path"]
+        res["z"] = out["z_path"]
+        res["y0"], res["z0"] = out["y"], out["z"]
+        last = out["velocities"][0] if out["velocities"] else [float("nan")] * 3
+        res["v_y"], res["v_z"] = last[1], last[2]
+        res["v_error"] = None
+        res["deformation"] = out["deformation"][0] if out["deformation"] else None
+        res.setdefault("L_focus_over_H", None)
+    else:
+        if args.y is None or args.z is None:
+            raise UsageError("give both --y and --z (point mode) or --trajectory")
+        res = mig.quasi_steady_velocity(args.beta, args.ca, args.y, args.z,
+                                        resolution=args.resolution, dt=args.dt,
+                                        return_runs=bool(args.plot))
+    if args.plot:
+        _plot(args.plot, res, args.trajectory)
+    res.pop("_runs", None)
+    if args.json:
+        print(json.dumps(res))
+    elif args.trajectory:
+        print(f"beta={res['beta']} Ca={res['ca']} start (y,z)=({res['y0']:.4f},{res['z0']:.4f}) H")
+        for t, x, y, z in zip(res["t"], res["x"], res["y"], res["z"]):
+            print(f"  t={t:10.3f}  x={x:10.3f}  y={y:8.5f}  z={z:8.5f}")
+        print(f"L_focus/H = {res['L_focus_over_H']}   ({res['wall_time_s']:.1f} s; walls: {res['walls']})")
+    else:
+        print(f"beta={res['beta']} Ca={res['ca']} (y,z)=({res['y']},{res['z']}) H: "
+              f"v_y={res['v_y']:.4e} v_z={res['v_z']:.4e} (+-{res['v_error']:.1e}) u_mean; "
+              f"D={res['deformation']:.4f}, orientation {res['orientation_deg']:.1f} deg; "
+              f"{res['wall_time_s']:.1f} s; walls: {res['walls']}")
+    return 0

@@ -1,0 +1,230 @@
+"""Quasi-steady lateral migration of an elastic particle in square-duct Poiseuille flow (SPEC §3,
+seed 003 §4.1) and quasi-steady trajectories / focusing length (seed 003 eq. 15).
+
+Protocol of one quasi-steady point (``quasi_steady_velocity``):
+1. place the undeformed ball (diameter β, in units of H) with its centre at (0, y, z) in the
+   unit-mean-velocity duct flow (``duct.SquareDuctFlow``), in a frame moving with the particle's
+   axial velocity;
+2. integrate through the deformation transient (``t_transient``; seed 003: the deformation peaks
+   within ~0.6 H/ū) and then over a measuring window ``t_window``;
+3. the migration velocity (v_y, v_z) is the least-squares slope of the volume centroid over the
+   window; the axial velocity likewise;
+4. repeat with the flow reversed (−Q). Stokes flow is reversible, so the true migration is even in
+   Q: we report the mean of the two runs and use half their difference (the odd part, pure
+   discretisation drift) in the error estimate
+       v_error = sqrt(|odd|² + se_fit² + |unsteady|²),
+   with se_fit the standard error of the slopes and |unsteady| half the difference between the
+   slopes over the two halves of the window (residual transient / mesh-rotation wobble).
+
+WALLS: in this version the confining walls enter only through the undisturbed duct profile; the
+particle's disturbance flow is the free-space one (no wall correction yet, see ``WALLS``). The
+migration computed here is therefore the deformation-induced migration driven by the curvature
+of the duct flow, without the wall-induced (image) contribution.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from .duct import SquareDuctFlow
+from .particle import ElasticParticle, simulate
+
+WALLS = "none (free-space disturbance; walls only through the undisturbed duct profile)"
+
+RESOLUTIONS = {"coarse": 4, "medium": 5, "fine": 6, "xfine": 7}   # point shells of the ball mesh
+DEFAULTS = dict(resolution="medium", t_transient=1.0, t_window=1.0, dt=0.02)
+
+
+def available_distance(beta):
+    """Largest |y| or |z| of the centre of a sphere of diameter β that does not touch the walls."""
+    return 0.5 - 0.5 * beta
+
+
+def check_inputs(beta, ca, y=None, z=None):
+    try:
+        beta = float(beta)
+        ca = float(ca)
+    except (TypeError, ValueError):
+        raise ValueError(f"beta and ca must be numbers, got beta={beta!r}, ca={ca!r}") from None
+    if not (0.0 < beta < 1.0):
+        raise ValueError(f"beta = {beta!r} is invalid; the confinement D_p/H must be in (0, 1)")
+    if not (ca > 0.0 and math.isfinite(ca)):
+        raise ValueError(f"ca = {ca!r} is invalid; the elastic capillary number must be in (0, inf)")
+    if y is not None:
+        d = available_distance(beta)
+        for name, v in (("y", y), ("z", z)):
+            v = float(v)
+            if not (abs(v) < d):
+                raise ValueError(f"{name} = {v!r} is outside the available region: the particle centre "
+                                 f"must satisfy |{name}| < 1/2 - beta/2 = {d:.6g} (units of H)")
+    return beta, ca
+
+
+def _resolution(resolution):
+    if resolution not in RESOLUTIONS:
+        raise ValueError(f"resolution = {resolution!r} is invalid; choose one of {tuple(RESOLUTIONS)}")
+    return RESOLUTIONS[resolution]
+
+
+def _slope(t, y):
+    """Least-squares slope and its standard error."""
+    A = np.stack([np.ones_like(t), t - t.mean()], axis=1)
+    coef, *_ = np.linalg.lstsq(A, y, rcond=None)
+    res = y - A @ coef
+    dof = max(len(t) - 2, 1)
+    se = np.sqrt(np.sum(res**2, axis=0) / dof / np.sum((t - t.mean()) ** 2))
+    return coef[1], se
+
+
+def _one_run(particle, sign, y, z, t_transient, t_window, dt, x_start=None):
+    flow = SquareDuctFlow(sign)
+    x0 = particle.x_ref + np.array([0.0, y, z]) if x_start is None else x_start
+    run = simulate(particle, flow, x0, t_transient + t_window, dt, record_every=1)
+    w = run.t >= t_transient - 1e-12
+    t, c = run.t[w], run.centroid[w]
+    v, se = _slope(t, c)
+    half = len(t) // 2
+    v1, _ = _slope(t[: half + 1], c[: half + 1])
+    v2, _ = _slope(t[half:], c[half:])
+    unsteady = 0.5 * np.abs(v2 - v1)
+    major = run.major[w]
+    # orientation: angle between the major axis and the flow direction (deg, in [0, 90])
+    ang = np.degrees(np.arccos(np.clip(np.abs(major[:, 0]), 0.0, 1.0)))
+    return dict(v=v, se=se, unsteady=unsteady, deformation=float(run.deformation[w].mean()),
+                deformation_max=float(run.deformation.max()), orientation_deg=float(ang.mean()),
+                major_axis=np.mean(major * np.sign(major[:, :1] + 1e-300), axis=0),
+                mean_position=c.mean(axis=0), run=run)
+
+
+def quasi_steady_velocity(beta, ca, y, z, resolution=None, t_transient=None, t_window=None, dt=None,
+                          both_signs=True, bulk_ratio=20.0, blob_factor=0.25, x_start=None,
+                          return_runs=False):
+    """Quasi-steady migration velocity at (y, z) (units: ū; lengths H). See module docstring."""
+    beta, ca = check_inputs(beta, ca, y, z)
+    o = dict(DEFAULTS)
+    o.update({k: v for k, v in dict(resolution=resolution, t_transient=t_transient,
+                                    t_window=t_window, dt=dt).items() if v is not None})
+    n_shells = _resolution(o["resolution"])
+    t0 = time.perf_counter()
+    particle = ElasticParticle(beta / 2.0, ca, n_shells=n_shells, bulk_ratio=bulk_ratio,
+                               blob_factor=blob_factor)
+    signs = (1.0, -1.0) if both_signs else (1.0,)
+    runs = [_one_run(particle, s, y, z, o["t_transient"], o["t_window"], o["dt"], x_start)
+            for s in signs]
+    v = [r["v"] for r in runs]
+    vm = np.mean(v, axis=0)
+    odd = 0.5 * (v[0] - v[1]) if both_signs else np.zeros(3)
+    # the axial velocity is odd in Q: its even part is the error
+    lateral = slice(1, 3)
+    se = np.sqrt(np.mean([r["se"] ** 2 for r in runs], axis=0))
+    uns = np.mean([r["unsteady"] for r in runs], axis=0)
+    err = float(np.sqrt(np.sum(odd[lateral] ** 2) + np.sum(se[lateral] ** 2) + np.sum(uns[lateral] ** 2)))
+    out = dict(
+        beta=beta, ca=ca, y=float(y), z=float(z),
+        v_y=float(vm[1]), v_z=float(vm[2]), v_error=err,
+        v_odd=[float(odd[1]), float(odd[2])],
+        u_axial=float(0.5 * (v[0][0] - v[1][0])) if both_signs else float(v[0][0]),
+        deformation=float(np.mean([r["deformation"] for r in runs])),
+        deformation_max=float(np.mean([r["deformation_max"] for r in runs])),
+        orientation_deg=float(np.mean([r["orientation_deg"] for r in runs])),
+        mean_position=[float(a) for a in np.mean([r["mean_position"] for r in runs], axis=0)[1:]],
+        resolution=o["resolution"], n_nodes=particle.mesh.n_nodes, blob_sigma=particle.sigma,
+        dt=o["dt"], t_transient=o["t_transient"], t_window=o["t_window"],
+        stages=int(max(max(r["run"].stages) for r in runs)),
+        evaluations=int(sum(r["run"].evaluations for r in runs)),
+        walls=WALLS,
+        particle="Kelvin-Voigt neo-Hookean solid, interior viscosity = fluid viscosity, K/G = "
+                 f"{bulk_ratio:g}",
+    )
+    out["wall_time_s"] = time.perf_counter() - t0
+    if return_runs:
+        out["_runs"] = runs
+    return out
+
+
+def run_point(params):
+    """Pure entry point for calibration campaigns.
+
+    params: {beta, ca, y, z, resolution?, t_transient?, t_window?, dt?}; returns a JSON-able dict
+    with v_y, v_z, v_error, deformation, wall_time_s (and the diagnostics of
+    :func:`quasi_steady_velocity`)."""
+    p = dict(params)
+    missing = [k for k in ("beta", "ca", "y", "z") if k not in p]
+    if missing:
+        raise ValueError(f"run_point params lack {missing}; required keys are beta, ca, y, z")
+    return quasi_steady_velocity(p["beta"], p["ca"], p["y"], p["z"], resolution=p.get("resolution"),
+                                 t_transient=p.get("t_transient"), t_window=p.get("t_window"),
+                                 dt=p.get("dt"))
+
+
+def trajectory(beta, ca, start=0.9, y=None, z=None, end=0.01, resolution="coarse", step=0.15,
+               dt=None, t_relax=0.5, t_window=0.6, max_hops=80):
+    """Quasi-steady trajectory from a start point to ``end`` × available distance.
+
+    Seed 003 observes that after the ~0.6 H/ū deformation transient the migration is
+    quasi-static, and the focusing lengths (L_focus ~ 10²–10⁵ H) are far beyond direct time
+    stepping. We therefore integrate dX/dt = U(y, z) with Heun's method, U = (u_axial, v_y, v_z)
+    measured by short ±Q particle runs (``quasi_steady_velocity``, warm-started from the current
+    deformed shape translated to the new position, relaxation ``t_relax`` + window ``t_window``);
+    each hop moves the centre by ``step`` × its distance from the axis. Default start: on the
+    diagonal y = z = start·(1/2 − β/2). Returns t, x, y, z arrays, the velocities, and
+    L_focus_over_H (axial distance from the start to the first crossing of ``end`` × available
+    distance, interpolated in log r) when reached.
+    """
+    beta, ca = check_inputs(beta, ca)
+    d = available_distance(beta)
+    if not (0.0 < start < 1.0):
+        raise ValueError(f"start = {start!r} is invalid; the fraction of the available distance must be in (0, 1)")
+    if y is None:
+        y = z = start * d
+    check_inputs(beta, ca, y, z)
+    r_avail = math.hypot(d, d) if abs(abs(y) - abs(z)) < 1e-12 else None
+    t0 = time.perf_counter()
+    particle_shape = None
+    T, X, Y, Z, V, D = [0.0], [0.0], [float(y)], [float(z)], [], []
+    reached = None
+
+    def measure(yy, zz, shape):
+        xs = None if shape is None else shape + np.array([0.0, yy, zz])
+        r = quasi_steady_velocity(beta, ca, yy, zz, resolution=resolution,
+                                  t_transient=(1.0 if shape is None else t_relax),
+                                  t_window=t_window, dt=dt, x_start=xs, return_runs=True)
+        run = r.pop("_runs")[0]["run"]
+        shp = run.x_final - run.x_final.mean(axis=0)
+        # a drift measured at the run's mean position is assigned to the start point (its offset is
+        # a few per cent of a hop)
+        return np.array([r["u_axial"], r["v_y"], r["v_z"]]), r, shp
+
+    ref = math.hypot(y, z)
+    for _ in range(max_hops):
+        yy, zz = Y[-1], Z[-1]
+        U1, r1, shape = measure(yy, zz, particle_shape)
+        particle_shape = shape
+        vlat = math.hypot(U1[1], U1[2])
+        rr = math.hypot(yy, zz)
+        if vlat <= 0 or (U1[1] * yy + U1[2] * zz) >= 0:
+            V.append(U1.tolist()); D.append(r1["deformation"])
+            break  # not migrating towards the axis: stop (reported)
+        h = step * rr / vlat
+        yp, zp = yy + h * U1[1], zz + h * U1[2]
+        U2, r2, shape = measure(yp, zp, particle_shape)
+        particle_shape = shape
+        U = 0.5 * (U1 + U2)
+        T.append(T[-1] + h); X.append(X[-1] + h * U[0])
+        Y.append(yy + h * U[1]); Z.append(zz + h * U[2])
+        V.append(U.tolist()); D.append(0.5 * (r1["deformation"] + r2["deformation"]))
+        if r_avail is not None:
+            if math.hypot(Y[-1], Z[-1]) <= end * r_avail:
+                reached = len(T) - 1
+                break
+    out = dict(beta=beta, ca=ca, y=Y[0], z=Z[0], t=T, x=X, y_path=Y, z_path=Z, velocities=V,
+               deformation=D, resolution=resolution, walls=WALLS)
+    if reached is not None:
+        r_prev, r_now = math.hypot(Y[reached - 1], Z[reached - 1]), math.hypot(Y[reached], Z[reached])
+        target = end * r_avail
+        w = (math.log(r_prev) - math.log(target)) / (math.log(r_prev) - math.log(r_now))
+        out["L_focus_over_H"] = X[reached - 1] + w * (X[reached] - X[reached - 1])
+    out["wall_time_s"] = time.perf_counter() - t0
+    return out
