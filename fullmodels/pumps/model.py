@@ -185,7 +185,7 @@ def run_pump(params):
         Om[k] = r.angular_velocities
         stokes_its += int(np.sum(getattr(r, "stokes_iterations", 0) or 0))
         stresslet_its += int(np.sum(getattr(r, "stresslet_iterations", 0) or 0))
-        n_solves += int(getattr(r, "n_solves", 0) or 0)
+        n_solves += int(getattr(r, "stokes_solves", 0) or 0)
         if k == 0 and p.get("keep_field"):
             field0 = u.copy()
 
