@@ -1,0 +1,301 @@
+"""Q2-Q1 (Taylor-Hood hexahedra) Stokes solver: assemble once, precondition once, solve many times.
+
+Equations (SPEC §1, seed 000 eq. 10): ``0 = -grad p + mu lap u + f``, ``div u = 0`` in the mesh box,
+``u = 0`` on every non-periodic face. Weak form with the scalar-Laplacian viscous term (equal to
+the symmetric-gradient form for divergence-free fields with no-slip/periodic boundaries):
+
+    [ mu K (x) I3   B^T ] [u]   [b]
+    [ B             0   ] [p] = [0],     K_ij = int grad phi_i . grad phi_j,  B = -int psi div phi.
+
+Solver: FGMRES (:mod:`.krylov`) right-preconditioned by the block upper-triangular
+``P = [[mu K, B^T], [0, -S]]``, ``S ~ M_p / mu`` (lumped Q1 pressure mass, the spectrally
+equivalent Schur-complement approximation of Elman, Silvester & Wathen, "Finite Elements and Fast
+Iterative Solvers", 2nd ed., §9.2), the velocity block approximated by one block V-cycle of a
+single smoothed-aggregation hierarchy of ``K`` (:mod:`.amg`).
+
+Gauges and solvability:
+* Pressure is defined up to a constant: the returned pressure has zero volume mean.
+* Fully periodic box: ``K`` has the constants in its kernel, so the problem is solvable only for
+  zero net force. The mean force density ``F_net / V`` is removed from the load (equivalently a
+  uniform back-pressure gradient balances the net force, as in Hasimoto's periodic-array problem),
+  and the returned velocity has zero volume mean. ``info["removed_force_density"]`` reports it.
+* A uniform force density ``f`` (``uniform_force``) is equivalent to a mean pressure gradient
+  ``-f`` (duct flow along +x for ``f_x > 0``); the returned pressure is the periodic remainder.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+
+from . import assembly as _asm
+from .amg import BlockVCycle, lattice_aggregation
+from .krylov import fgmres
+
+__all__ = ["StokesSolver", "StokesSolution"]
+
+
+@dataclass
+class StokesSolution:
+    """Velocity ``(n_nodes, 3)`` on the Q2 nodes, pressure ``(n_vertices,)`` on the Q1 vertices, info.
+
+    Unpacks as ``u, p, info = solver.solve(...)``.
+    """
+
+    velocity: np.ndarray
+    pressure: np.ndarray
+    info: dict = field(default_factory=dict)
+
+    @property
+    def iterations(self):
+        return self.info["iterations"]
+
+    @property
+    def residual(self):
+        return self.info["residual"]
+
+    def __iter__(self):
+        return iter((self.velocity, self.pressure, self.info))
+
+
+def _positive(name, value, integer=False, upper=None):
+    try:
+        v = int(value) if integer else float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {value!r} is invalid; must be a {'positive integer' if integer else 'positive number'}") from None
+    if integer and v != value:
+        raise ValueError(f"{name} = {value!r} is invalid; must be an integer >= 1")
+    if not (np.isfinite(v) and v > 0) or (upper is not None and v >= upper):
+        rng = f"(0, {upper})" if upper is not None else ("an integer >= 1" if integer else "(0, inf)")
+        raise ValueError(f"{name} = {value!r} is invalid; must be in {rng}")
+    return v
+
+
+def _jacobi_bounds(M):
+    """Bounds of the spectrum of ``D^-1 M`` (SPD M) for the Chebyshev iteration (mapped meshes)."""
+    import scipy.sparse.linalg as spla
+
+    d = M.diagonal()
+    Dm = sp.diags(1.0 / np.sqrt(d))
+    S = Dm @ M @ Dm
+    lmax = float(spla.eigsh(S, k=1, which="LA", return_eigenvectors=False, tol=1e-3)[0])
+    lmin = float(spla.eigsh(S, k=1, sigma=0, which="LM", return_eigenvectors=False, tol=1e-3)[0])
+    return 0.95 * lmin, 1.05 * lmax
+
+
+class StokesSolver:
+    """Taylor-Hood Q2-Q1 Stokes solver on a :class:`~fullmodels.fem.mesh.BoxMesh` (or a subclass).
+
+    Parameters
+    ----------
+    mesh : the mesh; non-periodic faces are no-slip walls.
+    viscosity : dynamic viscosity mu > 0 (Pa s).
+    tol : relative residual ``||r|| / ||rhs||`` of the FGMRES solve, in (0, 1).
+    maxiter : maximum total FGMRES iterations (>= 1); exceeding it raises ``RuntimeError``.
+    restart : FGMRES restart length (memory ~ 2 restart vectors).
+    schur_iterations : Chebyshev-Jacobi iterations approximating ``M_p^{-1}`` in the Schur block
+        (0: lumped mass only). With an exact velocity solve on a 10^3 duct, lumped mass needed 34
+        iterations, 5 Chebyshev steps 18-20, the exact M_p^{-1} 15.
+    aggregation : ``"lattice"`` (3x3x3 node aggregates on the first AMG level, see
+        :func:`~fullmodels.fem.amg.lattice_aggregation`) or ``"standard"`` (pyamg's default).
+    amg_kwargs : extra arguments to :func:`pyamg.smoothed_aggregation_solver`.
+
+    Attributes: ``timings`` (``assembly``, ``amg_setup`` in s), ``n_unknowns`` (velocity unknowns
+    after wall elimination + pressure vertices), ``free`` (indices of the non-wall Q2 nodes).
+    """
+
+    def __init__(self, mesh, viscosity, tol=1e-8, maxiter=500, restart=40, schur_iterations=5,
+                 aggregation="lattice", amg_kwargs=None):
+        self.mesh = mesh
+        self.viscosity = _positive("viscosity", viscosity)
+        self.tol = _positive("tol", tol, upper=1.0)
+        self.maxiter = int(_positive("maxiter", maxiter, integer=True))
+        self.restart = int(_positive("restart", restart, integer=True))
+        self.timings = {}
+        t0 = time.perf_counter()
+        self.free = mesh.free_nodes()
+        nf = self.free.size
+        self.n_free = nf
+        if getattr(mesh, "is_affine_uniform", False):
+            K = _asm.tensor_laplacian(mesh, restrict=True)
+            Bd = _asm.tensor_divergence(mesh, restrict=True)
+            self.vertex_weights = _asm.vertex_weights(mesh)
+        else:   # element route (mapped meshes)
+            K = _asm.assemble_bilinear(mesh, _asm.laplace_form)[self.free][:, self.free].tocsr()
+            Bd = [_asm.assemble_bilinear(mesh, _asm.divergence_form(d), rows="pressure")[:, self.free]
+                  for d in range(3)]
+            self.vertex_weights = _asm.vertex_weights(mesh)
+        self.K = K
+        # interleaved velocity ordering: unknown 3 j + c is component c of free node j
+        rows, cols, vals = [], [], []
+        for c, B in enumerate(Bd):
+            B = B.tocoo()
+            rows.append(B.row)
+            cols.append(3 * B.col.astype(np.int64) + c)
+            vals.append(B.data)
+        del Bd
+        np_ = mesh.n_vertices
+        self.B = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                               shape=(np_, 3 * nf))
+        del rows, cols, vals
+        self.BT = self.B.T.tocsr()
+        self.node_weights = _asm.node_weights(mesh)
+        self.schur_iterations = int(schur_iterations)
+        if self.schur_iterations < 0:
+            raise ValueError(f"schur_iterations = {schur_iterations!r} is invalid; must be an integer >= 0")
+        if self.schur_iterations > 0:
+            self.Mp = (_asm.tensor_pressure_mass(mesh) if getattr(mesh, "is_affine_uniform", False)
+                       else _asm.assemble_bilinear(mesh, _asm.pressure_mass_form, "pressure", "pressure"))
+            self.Mp_diag = self.Mp.diagonal()
+            if getattr(mesh, "is_affine_uniform", False):
+                # spectrum of D^-1 M for trilinear hexahedra (Wathen 1987, IMA J. Numer. Anal. 7:449)
+                self.Mp_bounds = (1.0 / 8.0, 27.0 / 8.0)
+            else:
+                self.Mp_bounds = _jacobi_bounds(self.Mp)
+        self.timings["assembly"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        kw = dict(amg_kwargs or {})
+        if aggregation == "lattice":
+            kw.setdefault("aggregate", [("predefined", {"AggOp": lattice_aggregation(mesh)})]
+                          + ["standard"] * 20)
+        elif aggregation != "standard":
+            raise ValueError(f"aggregation = {aggregation!r} is invalid; must be 'lattice' or 'standard'")
+        self.amg = BlockVCycle(K, **kw)
+        self.timings["amg_setup"] = time.perf_counter() - t0
+        self.fully_periodic = all(mesh.periodic)
+        self.n_unknowns = 3 * nf + np_
+
+    # ------------------------------------------------------------------ operators
+    def _matvec(self, x):
+        nf3 = 3 * self.n_free
+        U = x[:nf3].reshape(-1, 3)
+        out = np.empty_like(x)
+        out[:nf3] = (self.K @ U).ravel()
+        out[:nf3] *= self.viscosity
+        out[:nf3] += self.BT @ x[nf3:]
+        out[nf3:] = self.B @ x[:nf3]
+        return out
+
+    def _mass_inverse(self, b):
+        """Approximate ``M_p^{-1} b``: Chebyshev iteration on the Jacobi-scaled Q1 mass matrix
+        (Saad, "Iterative Methods for Sparse Linear Systems", 2nd ed., Alg. 12.1) with fixed spectral
+        bounds, hence a fixed linear operator; lumped mass if ``schur_iterations == 0``."""
+        if self.schur_iterations == 0:
+            return b / self.vertex_weights
+        lmin, lmax = self.Mp_bounds
+        d = self.Mp_diag
+        theta, delta = 0.5 * (lmax + lmin), 0.5 * (lmax - lmin)
+        sigma = theta / delta
+        rho = 1.0 / sigma
+        x = np.zeros_like(b)
+        r = b.copy()
+        dd = r / d / theta
+        for _ in range(self.schur_iterations):
+            x += dd
+            r -= self.Mp @ dd
+            rho_new = 1.0 / (2.0 * sigma - rho)
+            dd = (rho_new * rho) * dd + (2.0 * rho_new / delta) * (r / d)
+            rho = rho_new
+        return x
+
+    def _precond(self, r):
+        nf3 = 3 * self.n_free
+        mu = self.viscosity
+        zp = (-mu) * self._mass_inverse(r[nf3:])
+        ru = r[:nf3] - self.BT @ zp
+        zu = self.amg(ru.reshape(-1, 3))
+        out = np.empty_like(r)
+        out[:nf3] = zu.ravel() / mu
+        out[nf3:] = zp
+        return out
+
+    def apply(self, velocity, pressure):
+        """Apply the (wall-eliminated) Stokes operator to nodal fields; returns (momentum (n_free,3), continuity)."""
+        x = np.concatenate([np.asarray(velocity)[self.free].ravel(), np.asarray(pressure)])
+        y = self._matvec(x)
+        return y[: 3 * self.n_free].reshape(-1, 3), y[3 * self.n_free:]
+
+    # ------------------------------------------------------------------ loads
+    def body_force_load(self, body_force, order=3, chunk=8192):
+        """Nodal load ``(n_nodes, 3)`` of a force density: a callable ``f(x (N,3)) -> (N,3)`` or values
+        ``(n_elements, nq, 3)`` at ``mesh.element_quadrature(order=order)`` points."""
+        mesh = self.mesh
+        b = np.zeros((mesh.n_nodes, 3))
+        if callable(body_force):
+            for s in range(0, mesh.n_elements, chunk):
+                e = np.arange(s, min(s + chunk, mesh.n_elements))
+                pts, _ = mesh.element_quadrature(e, order=order)
+                f = np.asarray(body_force(pts.reshape(-1, 3)), dtype=float)
+                if f.shape != (pts.shape[0] * pts.shape[1], 3):
+                    raise ValueError(f"body_force(x) must return shape (N, 3) for x of shape (N, 3); got "
+                                     f"{f.shape} for N = {pts.shape[0] * pts.shape[1]}")
+                b += _asm.load_from_quadrature(mesh, f.reshape(pts.shape), elements=e, order=order)
+        else:
+            b += _asm.load_from_quadrature(mesh, body_force, order=order)
+        return b
+
+    # ------------------------------------------------------------------ solve
+    def solve(self, body_force=None, load=None, uniform_force=None, x0=None, tol=None, maxiter=None):
+        """Solve for one right-hand side; the pieces given are added.
+
+        body_force : callable ``f(x) -> (N, 3)`` (N/m^3) or values ``(n_elements, 27, 3)`` at the
+            quadrature points of ``mesh.element_quadrature()``.
+        load : nodal load vector ``(n_nodes, 3)`` (N), e.g. an FCM spreading assembled by the caller.
+        uniform_force : constant force density ``(fx, fy, fz)`` = minus a mean pressure gradient.
+        x0 : warm start, a previous :class:`StokesSolution` or ``(velocity, pressure)``.
+        Returns a :class:`StokesSolution`; ``info`` holds ``iterations``, ``residual``, ``converged``,
+        ``solve_time`` and, on a fully periodic mesh, ``removed_force_density``.
+        """
+        mesh = self.mesh
+        b = np.zeros((mesh.n_nodes, 3))
+        if body_force is not None:
+            b += self.body_force_load(body_force)
+        if load is not None:
+            load = np.asarray(load, dtype=float)
+            if load.shape != (mesh.n_nodes, 3):
+                raise ValueError(f"load must have shape (n_nodes, 3) = {(mesh.n_nodes, 3)}, got {load.shape}")
+            if not np.all(np.isfinite(load)):
+                raise ValueError("load contains non-finite values")
+            b += load
+        if uniform_force is not None:
+            f = np.asarray(uniform_force, dtype=float).reshape(-1)
+            if f.shape != (3,) or not np.all(np.isfinite(f)):
+                raise ValueError(f"uniform_force must be 3 finite numbers, got {uniform_force!r}")
+            b += self.node_weights[:, None] * f[None, :]
+        info = {}
+        if self.fully_periodic:
+            dens = b.sum(axis=0) / mesh.volume
+            b -= self.node_weights[:, None] * dens[None, :]
+            info["removed_force_density"] = dens
+        nf3 = 3 * self.n_free
+        rhs = np.zeros(nf3 + mesh.n_vertices)
+        rhs[:nf3] = b[self.free].ravel()
+        xs = None
+        if x0 is not None:
+            u0, p0 = (x0.velocity, x0.pressure) if isinstance(x0, StokesSolution) else x0
+            u0, p0 = np.asarray(u0, dtype=float), np.asarray(p0, dtype=float)
+            if u0.shape != (mesh.n_nodes, 3) or p0.shape != (mesh.n_vertices,):
+                raise ValueError(f"x0 must be (velocity {(mesh.n_nodes, 3)}, pressure {(mesh.n_vertices,)}), "
+                                 f"got {u0.shape}, {p0.shape}")
+            xs = np.concatenate([u0[self.free].ravel(), p0])
+        tol = self.tol if tol is None else _positive("tol", tol, upper=1.0)
+        maxiter = self.maxiter if maxiter is None else int(_positive("maxiter", maxiter, integer=True))
+        t0 = time.perf_counter()
+        from threadpoolctl import threadpool_limits
+
+        # one BLAS thread: the Gram-Schmidt BLAS-2 calls are memory bound and extra threads
+        # fought the sparse kernels on 2 cores (../shared/notes/stokes-fcm.md)
+        with threadpool_limits(limits=1, user_api="blas"):
+            x, kinfo = fgmres(self._matvec, self._precond, rhs, x0=xs, tol=tol, maxiter=maxiter,
+                              restart=self.restart)
+        info.update(kinfo)
+        info["solve_time"] = time.perf_counter() - t0
+        u = np.zeros((mesh.n_nodes, 3))
+        u[self.free] = x[:nf3].reshape(-1, 3)
+        p = x[nf3:].copy()
+        p -= (self.vertex_weights @ p) / self.vertex_weights.sum()
+        if self.fully_periodic:
+            u -= (self.node_weights @ u) / self.node_weights.sum()
+        return StokesSolution(u, p, info)
