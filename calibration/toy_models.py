@@ -68,3 +68,47 @@ def analytic_pump(params, resolution=None):
 
 
 analytic_pump.model_version = MODEL_VERSION
+
+
+# --------------------------------------------------------------------------- test-only campaigns
+def _register():
+    from . import registry
+    from .fit_migration import holdout_points, migration_plan
+    from .plans import Dimension, Domain, latin_hypercube
+
+    mig_domain = Domain.of(Dimension("beta", 0.1, 0.3, log=True),
+                           Dimension("ca", 1e-3, 0.1, log=True))
+    betas, cas = [0.1, 0.17320508075688773, 0.3], [1e-3, 1e-2, 1e-1]
+    registry.register(registry.CampaignSpec(
+        name="toy-migration", model="calibration.toy_models:analytic_migration",
+        domain=mig_domain,
+        plans={"quick": registry.PlanChoice(lambda: migration_plan(betas, cas, 16, seed=0),
+                                            {"sleep": 0.0}, "3 x 3 (beta, ca) x 16 positions"),
+               "default": registry.PlanChoice(lambda: migration_plan(betas, cas, 32, seed=0),
+                                              {"sleep": 0.0}, "3 x 3 x 32")},
+        fitter="calibration.fit_migration:fit_campaign",
+        surrogate="calibration.fit_migration:surrogate",
+        holdout=lambda n, seed: holdout_points(mig_domain, n, seed),
+        compare=("v_y", "v_z"), artifact_name="toy-migration",
+        fit_hyper={"surface": {"degree_params": 2}},
+        tolerance_key="surface_cv_rel_max", description="TEST ONLY: analytic migration field"),
+        replace=True)
+    pump_domain = Domain.of(Dimension("width_over_a", 2.0, 14.0, log=True))
+    registry.register(registry.CampaignSpec(
+        name="toy-pump", model="calibration.toy_models:analytic_pump", domain=pump_domain,
+        plans={"quick": registry.PlanChoice(
+                   lambda: [{"width_over_a": float(x)} for x in np.geomspace(2.0, 14.0, 12)],
+                   {"sleep": 0.0}, "12 widths"),
+               "default": registry.PlanChoice(
+                   lambda: [{"width_over_a": float(x)} for x in np.geomspace(2.0, 14.0, 24)],
+                   {"sleep": 0.0}, "24 widths")},
+        fitter="calibration.fit_pump:fit_campaign", surrogate="calibration.fit_pump:surrogate",
+        holdout=lambda n, seed: latin_hypercube(pump_domain, n, seed=10_000 + seed),
+        compare=("Q_over_a3omega",), artifact_name="toy-pump",
+        fit_hyper={"degree": 6, "design": "peristaltic",
+                   "fixed_geometry": {"height_over_a": 4.0}},
+        tolerance_key="Q_over_a3omega_loo_max_rel", description="TEST ONLY: analytic pump curves"),
+        replace=True)
+
+
+_register()

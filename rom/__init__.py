@@ -1,7 +1,44 @@
 """partrom.rom: evaluate shipped surrogates and design equations.
 
-Imports numpy only, so that CLI design queries start fast.
+Imports numpy only (and lazily: ``import rom`` alone costs nothing, so that ``partrom --help``
+stays fast). Public API::
+
+    rom.focusing_length(beta, ca, artifact=None, extrapolate=False) -> FocusingLength
+    rom.migration_velocity(y, z, beta, ca, artifact=None, extrapolate=False) -> MigrationVelocity
+    rom.pump_flow_rate(design, width, radius, frequency, height=None, viscosity=1e-3, ...)
+    rom.optimal_width(design, radius, artifact=None)
+    rom.focusing_length_law(beta, ca, C=0.29)        # seed 003 eq. 15
+    rom.duct_velocity(y, z)                           # square-duct Poiseuille, u/ū
+    rom.load_artifact(path), rom.default_artifact(name)
+    rom.OutOfDomain, rom.ArtifactError, rom.ArtifactNotFound, rom.ExtrapolationWarning
 """
 from ._version import __version__
 
-__all__ = ["__version__"]
+_LAZY = {
+    "focusing_length": "migration", "migration_velocity": "migration",
+    "integrate_trajectory": "migration", "focusing_quadrature": "migration",
+    "SurfaceModel": "migration",
+    "pump_flow_rate": "pump", "optimal_width": "pump",
+    "focusing_length_law": "laws",
+    "duct_velocity": "duct",
+    "load_artifact": "artifact", "default_artifact": "artifact", "Artifact": "artifact",
+    "OutOfDomain": "errors", "ArtifactError": "errors", "ArtifactNotFound": "errors",
+    "ExtrapolationWarning": "errors",
+}
+
+__all__ = ["__version__", *_LAZY]
+
+
+def __getattr__(name):
+    mod = _LAZY.get(name)
+    if mod is None:
+        raise AttributeError(f"module 'rom' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f"{__name__}.{mod}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(__all__)

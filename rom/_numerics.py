@@ -1,0 +1,70 @@
+"""Small numpy kernels shared by the evaluators: Chebyshev bases, Gauss-Legendre, domains."""
+import warnings
+
+import numpy as np
+
+from .errors import ExtrapolationWarning, OutOfDomain
+
+
+def cheb_vander(x, deg):
+    """Chebyshev T_0..T_deg at ``x`` (any shape) -> array ``x.shape + (deg + 1,)``."""
+    x = np.asarray(x, dtype=float)
+    out = np.empty(x.shape + (deg + 1,))
+    out[..., 0] = 1.0
+    if deg >= 1:
+        out[..., 1] = x
+    for n in range(2, deg + 1):
+        out[..., n] = 2.0 * x * out[..., n - 1] - out[..., n - 2]
+    return out
+
+
+def to_unit(v, lo, hi):
+    """Affine map [lo, hi] -> [-1, 1]."""
+    return (2.0 * np.asarray(v, dtype=float) - (lo + hi)) / (hi - lo)
+
+
+_GL = {}
+
+
+def gauss_legendre(n):
+    """Nodes and weights of n-point Gauss-Legendre on [-1, 1] (Golub-Welsch, cached)."""
+    hit = _GL.get(n)
+    if hit is None:
+        k = np.arange(1, n)
+        off = k / np.sqrt(4.0 * k * k - 1.0)
+        x, vec = np.linalg.eigh(np.diag(off, 1) + np.diag(off, -1))
+        hit = _GL[n] = (x, 2.0 * vec[0] ** 2)
+    return hit
+
+
+def check_domain(artifact, values, extrapolate, what=None):
+    """Raise :class:`OutOfDomain` if any of ``values`` ({input: array}) leaves the artifact's
+    domain (warn instead with ``extrapolate=True``). Inputs absent from the domain are ignored."""
+    dom = artifact.domain
+    problems = []
+    for key, v in values.items():
+        d = dom.get(key)
+        if d is None:
+            continue
+        v = np.asarray(v, dtype=float)
+        lo, hi = d["lo"], d["hi"]
+        tol = 1e-9 * max(abs(lo), abs(hi))
+        bad = (v < lo - tol) | (v > hi + tol)
+        if np.any(bad):
+            worst = v[bad].ravel()[0]
+            problems.append(f"{key} = {worst:.6g} outside [{lo:.6g}, {hi:.6g}]")
+    if problems:
+        msg = (f"{'; '.join(problems)}: outside the validated domain of artifact {artifact.id}"
+               + (f" ({what})" if what else ""))
+        if not extrapolate:
+            raise OutOfDomain(msg + "; pass extrapolate=True (--extrapolate) to evaluate anyway")
+        warnings.warn("extrapolating: " + msg, ExtrapolationWarning, stacklevel=3)
+        return False
+    return True
+
+
+def finite_array(name, v):
+    a = np.asarray(v, dtype=float)
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite, got {v!r}")
+    return a

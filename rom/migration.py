@@ -1,0 +1,292 @@
+"""Master migration surfaces v_y(y, z; β, Ca_e), v_z, and the focusing length they imply.
+
+Surface form (kind ``"migration_surface"``; fitted by
+:class:`calibration.fit_migration.MigrationSurfaceFit`). Lengths in units of the channel side
+H, cross-section [-1/2, 1/2]², velocities in units of the mean velocity ū, times in H/ū
+(seed 003 §2). With the available distance d = (1 - β)/2 (centre to wall contact),
+s = y/d, t = z/d, u = unit(ln β), w = unit(ln Ca_e) (affine maps of the artifact's log ranges to
+[-1, 1]):
+
+    v_y(y, z) = β^p Ca_e^q Σ_m c_m T_{i_m}(s) T_{j_m}(t) T_{k_m}(u) T_{l_m}(w),  i_m odd, j_m even,
+    v_z(y, z) = v_y(z, y),
+
+so v_y is odd in y and even in z, and the square's diagonal symmetry holds exactly.
+
+Focusing length (seed 003 eq. 15 definition): a particle released on the diagonal at
+r0 = 0.9 d stays on it (symmetry) and moves with dr/dt = v_y(r, r) and dx/dt = u(r, r) (the
+undisturbed duct velocity at its centre, :func:`rom.duct.duct_velocity`), until r1 = 0.01 d:
+
+    L_focus = ∫_{r1}^{r0} u(r, r) / (-v_y(r, r)) dr,   T_focus = ∫_{r1}^{r0} dr / (-v_y(r, r)),
+
+computed by Gauss-Legendre quadrature in ln r (:func:`focusing_quadrature`), or read from the
+artifact's focus table (a Chebyshev fit of ln L, ln T in (u, w), built by the fitter from the same
+quadrature). :func:`integrate_trajectory` integrates general (off-diagonal) trajectories.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._numerics import check_domain, cheb_vander, finite_array, gauss_legendre, to_unit
+from .artifact import resolve_artifact
+from .duct import duct_velocity
+
+KIND = "migration_surface"
+START_FRACTION = 0.9
+STOP_FRACTION = 0.01
+
+
+def available_distance(beta):
+    """d = (1 - β)/2: centre to where a sphere of diameter β H touches a wall, in units of H."""
+    return 0.5 * (1.0 - np.asarray(beta, dtype=float))
+
+
+class SurfaceModel:
+    """The evaluator of one surface, from plain arrays (what artifacts and fitters share).
+
+    ``terms`` (M, 4) int degrees (i odd in s, j even in t, k in u, l in w); ``coef`` (M,);
+    ``log_beta_range``, ``log_ca_range`` the (lo, hi) of ln β and ln Ca_e mapped to [-1, 1];
+    ``beta_exponent`` p and ``ca_exponent`` q of the scaling prefactor β^p Ca_e^q.
+    """
+
+    def __init__(self, terms, coef, log_beta_range, log_ca_range, beta_exponent, ca_exponent):
+        terms = np.asarray(terms, dtype=int).reshape(-1, 4)
+        coef = np.asarray(coef, dtype=float).ravel()
+        if terms.shape[0] != coef.shape[0]:
+            raise ValueError(f"{terms.shape[0]} terms but {coef.shape[0]} coefficients")
+        if np.any(terms[:, 0] % 2 != 1) or np.any(terms[:, 1] % 2 != 0):
+            raise ValueError("surface terms must be odd in s (first column) and even in t (second)")
+        self.terms, self.coef = terms, coef
+        self.lb = tuple(float(v) for v in log_beta_range)
+        self.lc = tuple(float(v) for v in log_ca_range)
+        self.p, self.q = float(beta_exponent), float(ca_exponent)
+        self.deg = terms.max(axis=0) if len(terms) else np.zeros(4, int)
+        dense = np.zeros(tuple(int(x) + 1 for x in self.deg))
+        np.add.at(dense, tuple(terms.T), coef)
+        I, J, K, L = dense.shape
+        self._C = dense.reshape(I * J, K * L)  # rows (i, j), columns (k, l)
+        self._shape = (I, J, K, L)
+
+    @classmethod
+    def from_artifact(cls, art):
+        a, p = art.arrays, art.params
+        return cls(a["terms"], a["coef"], p["log_beta_range"], p["log_ca_range"],
+                   p["beta_exponent"], p["ca_exponent"])
+
+    def param_matrix(self, beta, ca):
+        """A[n, i*J + j] = Σ_kl c_ijkl T_k(u_n) T_l(w_n) β_n^p Ca_n^q, for arrays beta, ca."""
+        I, J, K, L = self._shape
+        beta = np.atleast_1d(np.asarray(beta, dtype=float))
+        ca = np.atleast_1d(np.asarray(ca, dtype=float))
+        tu = cheb_vander(to_unit(np.log(beta), *self.lb), K - 1)
+        tw = cheb_vander(to_unit(np.log(ca), *self.lc), L - 1)
+        puw = (tu[:, :, None] * tw[:, None, :]).reshape(len(beta), K * L)
+        return (puw @ self._C.T) * (beta ** self.p * ca ** self.q)[:, None]
+
+    def v_y(self, y, z, beta, ca):
+        """v_y at broadcastable (y, z, β, Ca_e) (no domain checks here)."""
+        y, z, beta, ca = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (y, z, beta, ca)))
+        shape = y.shape
+        y, z, beta, ca = (v.ravel() for v in (y, z, beta, ca))
+        I, J, K, L = self._shape
+        d = available_distance(beta)
+        ts = cheb_vander(y / d, I - 1)
+        tt = cheb_vander(z / d, J - 1)
+        if beta.size > 1 and np.all(beta == beta[0]) and np.all(ca == ca[0]):
+            A = self.param_matrix(beta[:1], ca[:1]).reshape(I, J)  # one parameter point
+            out = np.einsum("ni,ij,nj->n", ts, A, tt, optimize=True)
+        else:
+            A = self.param_matrix(beta, ca).reshape(-1, I, J)
+            out = np.einsum("ni,nij,nj->n", ts, A, tt, optimize=True)
+        return out.reshape(shape)
+
+    def velocity(self, y, z, beta, ca):
+        """(v_y, v_z), with v_z(y, z) = v_y(z, y)."""
+        return self.v_y(y, z, beta, ca), self.v_y(z, y, beta, ca)
+
+
+def focusing_quadrature(v_y, beta, ca, nodes=48, start=START_FRACTION, stop=STOP_FRACTION):
+    """(L_focus, T_focus) by Gauss-Legendre in ln r along the diagonal, for a callable
+    ``v_y(y, z, beta, ca)``; broadcast over ``beta``, ``ca``. Lengths in H, times in H/ū.
+
+    Where the surface does not point to the centre somewhere on the path (v_y(r, r) >= 0) the
+    particle never focuses: both results are ``inf`` there.
+    """
+    beta, ca = np.broadcast_arrays(np.asarray(beta, dtype=float), np.asarray(ca, dtype=float))
+    shape = beta.shape
+    b, c = beta.ravel(), ca.ravel()
+    x, w = gauss_legendre(nodes)
+    d = available_distance(b)[:, None]
+    l0, l1 = np.log(stop * d), np.log(start * d)
+    xi = 0.5 * (l1 - l0) * x[None, :] + 0.5 * (l1 + l0)           # ln r
+    r = np.exp(xi)
+    vy = v_y(r, r, b[:, None], c[:, None])
+    u = duct_velocity(r, r)
+    toward = -vy
+    ok = np.all(toward > 0, axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        jac = 0.5 * (l1 - l0)[:, 0]
+        L = jac * np.sum(w * u * r / toward, axis=1)
+        T = jac * np.sum(w * r / toward, axis=1)
+    L = np.where(ok, L, np.inf)
+    T = np.where(ok, T, np.inf)
+    return L.reshape(shape), T.reshape(shape)
+
+
+@dataclass(frozen=True)
+class MigrationVelocity:
+    v_y: object
+    v_z: object
+    uncertainty_rel: float
+    artifact: str
+
+
+@dataclass(frozen=True)
+class FocusingLength:
+    """L_focus/H and T_focus (in H/ū), their relative uncertainty, and the artifact id."""
+
+    L_over_H: object
+    T_over_H_per_u: object
+    uncertainty_rel: float
+    artifact: str
+    method: str
+
+
+def _check_params(beta, ca):
+    beta = finite_array("beta", beta)
+    ca = finite_array("ca", ca)
+    if np.any(~(beta > 0)) or np.any(~(beta < 1)):
+        raise ValueError(f"beta = {beta!r} must lie in (0, 1): the particle must fit the channel")
+    if np.any(~(ca > 0)):
+        raise ValueError(f"ca = {ca!r} must be positive")
+    return beta, ca
+
+
+def _surface(art):
+    m = getattr(art, "_surface_model", None)
+    if m is None:
+        m = SurfaceModel.from_artifact(art)
+        object.__setattr__(art, "_surface_model", m)
+    return m
+
+
+def migration_velocity(y, z, beta, ca, artifact=None, extrapolate=False):
+    """Migration velocity (v_y, v_z)/ū of a particle centred at (y, z) (units of H).
+
+    ``artifact``: an :class:`rom.artifact.Artifact`, a path, or None for the shipped
+    ``migration`` artifact. Raises :class:`rom.errors.OutOfDomain` outside the artifact's
+    (β, Ca_e, position) domain unless ``extrapolate``; ``ValueError`` for impossible input
+    (β outside (0, 1), a centre closer to a wall than β/2).
+    """
+    art = resolve_artifact(artifact, "migration", KIND)
+    beta, ca = _check_params(beta, ca)
+    y, z = finite_array("y", y), finite_array("z", z)
+    d = available_distance(beta)
+    frac = np.maximum(np.abs(y), np.abs(z)) / d
+    if np.any(frac > 1 + 1e-12):
+        raise ValueError("the particle centre must lie within the available region "
+                         "|y|, |z| <= (1 - beta)/2 (it would overlap a wall)")
+    check_domain(art, {"beta": beta, "ca": ca, "position": frac}, extrapolate,
+                 "position = max(|y|, |z|) / ((1 - beta)/2)")
+    vy, vz = _surface(art).velocity(y, z, beta, ca)
+    unc = float(art.fit_errors.get("surface_cv_nrmse", np.nan))
+    return MigrationVelocity(vy, vz, unc, art.id)
+
+
+def _focus_table(art, beta, ca):
+    a, p = art.arrays, art.params
+    terms = a["focus_terms"]
+    K, L = (int(v) + 1 for v in terms.max(axis=0))
+    u = to_unit(np.log(beta), *p["focus_log_beta_range"])
+    w = to_unit(np.log(ca), *p["focus_log_ca_range"])
+    tu, tw = cheb_vander(u, K - 1), cheb_vander(w, L - 1)
+    basis = tu[..., terms[:, 0]] * tw[..., terms[:, 1]]
+    return np.exp(basis @ a["focus_coef_L"]), np.exp(basis @ a["focus_coef_T"])
+
+
+def focusing_length(beta, ca, artifact=None, extrapolate=False, method="auto"):
+    """Focusing length L_focus/H (and time T_focus in H/ū) from the migration surface.
+
+    ``method``: ``"table"`` (the artifact's fitted focus table), ``"quadrature"`` (integrate on
+    the surface now), ``"auto"`` (table if the artifact has one). Returns a
+    :class:`FocusingLength`; ``uncertainty_rel`` is the artifact's recorded relative error of
+    L_focus (``fit_errors["L_focus_rel"]``). Domain handling as :func:`migration_velocity`.
+    """
+    art = resolve_artifact(artifact, "migration", KIND)
+    beta, ca = _check_params(beta, ca)
+    # the path from 0.9 d to 0.01 d must lie where the surface was fitted
+    check_domain(art, {"beta": beta, "ca": ca, "position": START_FRACTION}, extrapolate,
+                 "the focusing path starts at position 0.9")
+    has_table = "focus_coef_L" in art.arrays
+    if method == "auto":
+        method = "table" if has_table else "quadrature"
+    if method == "table":
+        if not has_table:
+            raise ValueError(f"artifact {art.id} has no focus table; use method='quadrature'")
+        L, T = _focus_table(art, beta, ca)
+    elif method == "quadrature":
+        L, T = focusing_quadrature(_surface(art).v_y, beta, ca)
+    else:
+        raise ValueError(f"method = {method!r}; valid: auto, table, quadrature")
+    unc = float(art.fit_errors.get("L_focus_rel", np.nan))
+    if np.ndim(L) == 0:
+        L, T = float(L), float(T)
+    return FocusingLength(L, T, unc, art.id, method)
+
+
+def integrate_trajectory(velocity, y0, z0, beta, ca, t_end=None, stop_fraction=STOP_FRACTION,
+                         max_steps=20000, rtol=1e-6):
+    """Integrate a particle's path (y, z, x)(t) on a migration surface (adaptive RK45, numpy).
+
+    ``velocity(y, z) -> (v_y, v_z)`` at fixed β, Ca_e (e.g. ``lambda y, z:
+    surface.velocity(y, z, beta, ca)``); dx/dt = u(y, z) of the duct. Stops at ``t_end`` or when
+    max(|y|, |z|) falls below ``stop_fraction`` of the available distance. Returns arrays
+    (t, y, z, x). Raises ``RuntimeError`` if the step size collapses.
+    """
+    d = float(available_distance(beta))
+
+    def rhs(state):
+        y, z = state[0], state[1]
+        vy, vz = velocity(np.array([y]), np.array([z]))
+        return np.array([float(vy[0]), float(vz[0]), float(duct_velocity(y, z))])
+
+    # Dormand-Prince 5(4)
+    c2, c3, c4, c5 = 1 / 5, 3 / 10, 4 / 5, 8 / 9
+    a = [[1 / 5], [3 / 40, 9 / 40], [44 / 45, -56 / 15, 32 / 9],
+         [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729],
+         [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656],
+         [35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84]]
+    b5 = np.array([35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0])
+    b4 = np.array([5179 / 57600, 0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40])
+    del c2, c3, c4, c5
+    state = np.array([float(y0), float(z0), 0.0])
+    t = 0.0
+    speed = np.hypot(*rhs(state)[:2])
+    h = 0.01 * d / max(speed, 1e-300)
+    ts, ys = [t], [state.copy()]
+    for _ in range(max_steps):
+        if t_end is not None and t >= t_end:
+            break
+        if max(abs(state[0]), abs(state[1])) <= stop_fraction * d:
+            break
+        if t_end is not None:
+            h = min(h, t_end - t)
+        k = [rhs(state)]
+        for row in a:
+            k.append(rhs(state + h * sum(ai * ki for ai, ki in zip(row, k))))
+        k = np.array(k)
+        y5 = state + h * (b5 @ k)
+        err = np.abs(h * ((b5 - b4) @ k))[:2]
+        scale = rtol * (np.abs(state[:2]) + 1e-3 * stop_fraction * d)
+        ratio = float(np.max(err / scale))
+        if ratio <= 1.0:
+            t += h
+            state = y5
+            ts.append(t)
+            ys.append(state.copy())
+        h *= min(5.0, max(0.2, 0.9 * ratio ** -0.2 if ratio > 0 else 5.0))
+        if h <= 1e-14 * max(t, 1.0):
+            raise RuntimeError(f"trajectory step size collapsed at t = {t:.6g}")
+    else:
+        raise RuntimeError(f"trajectory did not reach the stop condition in {max_steps} steps")
+    ys = np.array(ys)
+    return np.array(ts), ys[:, 0], ys[:, 1], ys[:, 2]
