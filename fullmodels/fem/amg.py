@@ -59,23 +59,29 @@ def _gauss_seidel(indptr, indices, data, dinv, x, b, forward):
             x[i, c] = s[c] * dinv[i]
 
 
-def lattice_aggregation(mesh, block=3):
-    """Geometric aggregates of ``block^3`` neighbouring free Q2 nodes on a structured lattice.
+def lattice_aggregation(mesh, block=None):
+    """Geometric aggregates of neighbouring free Q2 nodes on a structured lattice.
 
+    ``block``: nodes per aggregate along each axis (an int or 3 ints). Default: 3 along axes whose
+    element size is within a factor 2 of the smallest one, 1 along coarser axes (semi-coarsening:
+    the strong couplings of an anisotropic element run along its short edges).
     Returns the CSR aggregation operator ``(n_free, n_aggregates)`` for
     ``aggregate=("predefined", {"AggOp": ...})``. With pyamg's default strength-based aggregation
     the dense Q2 stencil (up to 125 neighbours) gave a coarsening ratio of ~70 on the first level and
     58 FGMRES iterations on a 16^3 duct; 3x3x3 lattice aggregates (ratio ~27) gave 26-35.
     A leftover of fewer than ``block`` nodes at the end of an axis joins the last aggregate.
     """
-    block = int(block)
-    if block < 1:
-        raise ValueError(f"block = {block} is invalid; must be an integer >= 1")
+    if block is None:
+        h = np.asarray(mesh.h, dtype=float)
+        block = tuple(3 if hd <= 2.0 * h.min() else 1 for hd in h)
+    blocks = (int(block),) * 3 if np.isscalar(block) else tuple(int(b) for b in block)
+    if len(blocks) != 3 or min(blocks) < 1:
+        raise ValueError(f"block = {block!r} is invalid; must be an integer >= 1 or 3 such integers")
     ids = []
-    for f in mesh.free_nodes_1d():
+    for f, b in zip(mesh.free_nodes_1d(), blocks):
         n = f.size
-        na = max(n // block, 1)
-        ids.append(np.minimum(np.arange(n) // block, na - 1))
+        na = max(n // b, 1)
+        ids.append(np.minimum(np.arange(n) // b, na - 1))
     ax, ay, az = ids
     nax, nay, naz = (int(a.max()) + 1 for a in ids)
     agg = (ax[None, None, :] + nax * (ay[None, :, None] + nay * az[:, None, None])).ravel()
