@@ -1,0 +1,325 @@
+r"""Contact model (Hertz–Mindlin spring–dashpot), materials, walls and the contact time step.
+
+Model (seed 001 eqs. 5–6; LIGGGHTS ``normal_model_hertz`` / ``tangential_model_history``):
+
+- effective properties :math:`1/E^* = \sum (1-\nu_i^2)/E_i`, :math:`1/G^* = \sum 2(2-\nu_i)(1+\nu_i)/E_i`,
+  :math:`1/R^* = \sum 1/R_i`, :math:`1/m^* = \sum 1/m_i` (a wall has :math:`R, m = \infty`);
+- normal: :math:`F_n = \tfrac43 E^*\sqrt{R^*}\delta^{3/2} - \gamma_n v_n`,
+  :math:`\gamma_n = -2\sqrt{5/6}\,\beta\sqrt{S_n m^*}`, :math:`S_n = 2E^*\sqrt{R^*\delta}`,
+  :math:`\beta = \ln e/\sqrt{\ln^2 e + \pi^2}` (:math:`v_n < 0` approaching);
+- tangential: spring history :math:`\xi` (rotated into the tangent plane each step),
+  :math:`F_t = -S_t\xi - \gamma_t v_t`, :math:`S_t = 8G^*\sqrt{R^*\delta}`,
+  :math:`\gamma_t = -2\sqrt{5/6}\,\beta\sqrt{S_t m^*}`, Coulomb cap :math:`|F_t| \le \mu|F_n|` (the
+  spring is truncated to :math:`\xi = -F_t/S_t` when sliding);
+- rolling friction, constant directional torque (CDT): :math:`M_r = -\mu_r R^*|F_n|\hat\omega_{rel}`,
+  limited so that it cannot reverse the relative spin within one step.
+
+**Clamping.** By default the normal force is clamped, :math:`F_n \ge 0` (no attraction at the end of
+the contact, as EDEM/LIGGGHTS do). Then the restitution coefficient obtained is *larger* than the
+input :math:`e` (0.48 -> 0.534, see :func:`restitution_obtained`); with ``clamp_normal=False`` the
+attractive tail is kept and :math:`e` is recovered exactly. :func:`beta_for_clamped` inverts the
+clamped map so that the *obtained* :math:`e` equals the requested one (``restitution_mode =
+"effective"``).
+
+**Time step.** :math:`\Delta t_R = \pi R\sqrt{\rho/G}/(0.1631\nu + 0.8766)` (Rayleigh wave time of the
+smallest particle); contacts are sub-stepped at :math:`\Delta t_c = f\,\Delta t_R` with the default
+:math:`f = 0.18` (seed 001 used 18 %). The Hertz duration of a collision is much longer than
+:math:`\Delta t_R` only at low impact speed; :func:`substeps_per_contact` reports how many sub-steps a
+collision at a given speed gets.
+"""
+from __future__ import annotations
+
+import math
+import struct
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Material", "MATERIALS", "Plane", "Cylinder", "TriangleSurface", "Outlet", "read_stl",
+           "rayleigh_time_step", "hertz_impact", "beta_from_restitution", "restitution_obtained",
+           "beta_for_clamped", "effective_moduli"]
+
+
+@dataclass(frozen=True)
+class Material:
+    """Elastic material: Young's modulus E [Pa], Poisson ratio nu [-], density rho [kg/m3]."""
+
+    E: float
+    nu: float
+    rho: float = float("nan")
+
+    def __post_init__(self):
+        if not self.E > 0:
+            raise ValueError(f"Young's modulus E must be > 0 Pa, got {self.E}")
+        if not (-1.0 < self.nu < 0.5):
+            raise ValueError(f"Poisson ratio nu must be in (-1, 0.5), got {self.nu}")
+
+    @property
+    def G(self):
+        return self.E / (2 * (1 + self.nu))
+
+    @classmethod
+    def from_shear(cls, G, nu, rho=float("nan")):
+        return cls(2 * G * (1 + nu), nu, rho)
+
+
+# seed 001 (Shi et al. 2025) §2.4: pump steel G = 79.8 GPa, nu = 0.3; rubber G = 21.3 MPa, nu = 0.4,
+# particles rho = 1400 kg/m3. Chung & Ooi (2011) test 1: glass, limestone. Kharaz et al. (2001).
+MATERIALS = {
+    "steel-seed001": Material.from_shear(79.8e9, 0.3, 7850.0),
+    "rubber-seed001": Material.from_shear(21.3e6, 0.4, 1400.0),
+    "glass-chung-ooi": Material(48e9, 0.2, 2800.0),
+    "limestone-chung-ooi": Material(20e9, 0.25, 2500.0),
+    "alumina-kharaz": Material(380e9, 0.23, 4000.0),
+    "aluminium-alloy-kharaz": Material(70e9, 0.33, 2700.0),
+}
+
+
+def effective_moduli(m1, m2):
+    """(E*, G*) of a material pair (LIGGGHTS / Lethe definitions)."""
+    Es = 1.0 / ((1 - m1.nu ** 2) / m1.E + (1 - m2.nu ** 2) / m2.E)
+    Gs = 1.0 / (2 * (2 - m1.nu) * (1 + m1.nu) / m1.E + 2 * (2 - m2.nu) * (1 + m2.nu) / m2.E)
+    return Es, Gs
+
+
+def rayleigh_time_step(radius, material):
+    r""":math:`\Delta t_R = \pi R\sqrt{\rho/G}/(0.1631\nu + 0.8766)` [s] (Yade ``RayleighWaveTimeStep``)."""
+    return math.pi * radius * math.sqrt(material.rho / material.G) / (0.1631 * material.nu + 0.8766)
+
+
+def hertz_impact(m_eff, R_eff, E_eff, v):
+    r"""Undamped Hertz impact at normal speed v: (:math:`\delta_{max}`, :math:`F_{max}`, :math:`t_c`).
+
+    :math:`\delta_{max} = (15 m^* v^2/(16 E^*\sqrt{R^*}))^{2/5}`,
+    :math:`F_{max} = \tfrac43 E^*\sqrt{R^*}\delta_{max}^{3/2}`,
+    :math:`t_c = 2.868 (m^{*2}/(R^* E^{*2} v))^{1/5}` (Johnson 1985, Contact Mechanics §11.4).
+    """
+    dmax = (15 * m_eff * v * v / (16 * E_eff * math.sqrt(R_eff))) ** 0.4
+    fmax = 4 / 3 * E_eff * math.sqrt(R_eff) * dmax ** 1.5
+    tc = 2.868 * (m_eff ** 2 / (R_eff * E_eff ** 2 * v)) ** 0.2
+    return dmax, fmax, tc
+
+
+def beta_from_restitution(e):
+    r""":math:`\beta = \ln e/\sqrt{\ln^2 e + \pi^2}` (seed 001 eq. 5 damping)."""
+    if not (0.0 < e <= 1.0):
+        raise ValueError(f"restitution coefficient must be in (0, 1], got {e}")
+    le = math.log(e)
+    return le / math.sqrt(le * le + math.pi ** 2)
+
+
+def restitution_obtained(beta, clamp=True, h=1e-3):
+    r"""Restitution a Hertz spring-dashpot with damping ``beta`` actually gives.
+
+    Scaled with :math:`L = (m^*v_0^2/k)^{2/5}`, :math:`T = L/v_0`, :math:`k = \tfrac43 E^*\sqrt{R^*}`,
+    the normal impact is :math:`x'' = -x^{3/2} - c\,x^{1/4}x'` with
+    :math:`c = -2\sqrt{5/6}\,\beta\sqrt{3/2}`, :math:`x(0) = 0`, :math:`x'(0) = 1`, independent of
+    speed and material; RK4 until separation, :math:`e = -x'`. With ``clamp`` the force is
+    :math:`\max(F, 0)`.
+    """
+    c = -2.0 * math.sqrt(5.0 / 6.0) * beta * math.sqrt(1.5)
+
+    def acc(x, u):
+        if x <= 0.0:
+            return 0.0
+        f = x ** 1.5 + c * x ** 0.25 * u
+        if clamp and f < 0.0:
+            f = 0.0
+        return -f
+
+    x, u = 0.0, 1.0
+    for _ in range(int(50.0 / h)):
+        k1x, k1u = u, acc(x, u)
+        k2x, k2u = u + 0.5 * h * k1u, acc(x + 0.5 * h * k1x, u + 0.5 * h * k1u)
+        k3x, k3u = u + 0.5 * h * k2u, acc(x + 0.5 * h * k2x, u + 0.5 * h * k2u)
+        k4x, k4u = u + h * k3u, acc(x + h * k3x, u + h * k3u)
+        xn = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
+        un = u + h / 6 * (k1u + 2 * k2u + 2 * k3u + k4u)
+        if xn <= 0.0 and un < 0.0:
+            return -un
+        x, u = xn, un
+    raise RuntimeError(f"restitution integration did not separate within t = 50 (beta={beta})")
+
+
+def beta_for_clamped(e):
+    """Damping ``beta`` such that the *clamped* model gives back restitution ``e`` (bisection on
+    :func:`restitution_obtained`)."""
+    if not (0.0 < e <= 1.0):
+        raise ValueError(f"restitution coefficient must be in (0, 1], got {e}")
+    if e == 1.0:
+        return 0.0
+    lo, hi = -0.999, 0.0   # beta -> -1 gives e -> small; 0 gives 1
+    if restitution_obtained(lo) > e:
+        raise ValueError(f"restitution {e} is below what the clamped Hertz dashpot can give "
+                         f"({restitution_obtained(lo):.3f})")
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        if restitution_obtained(mid) > e:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
+def substeps_per_contact(m_eff, R_eff, E_eff, v, dt_contact):
+    return hertz_impact(m_eff, R_eff, E_eff, v)[2] / dt_contact
+
+
+# ------------------------------------------------------------------------------------------
+# walls
+# ------------------------------------------------------------------------------------------
+
+def _unit(v, what):
+    v = np.asarray(v, float)
+    n = np.linalg.norm(v)
+    if v.shape != (3,) or not n > 0:
+        raise ValueError(f"{what} must be a non-zero 3-vector, got {v.tolist()}")
+    return v / n
+
+
+@dataclass(frozen=True)
+class WallContact:
+    """Contact properties of a wall against the particles: wall material and pair coefficients."""
+
+    material: Material = MATERIALS["steel-seed001"]
+    restitution: float = 0.48
+    friction: float = 0.16
+    rolling_friction: float = 0.01
+
+    def __post_init__(self):
+        beta_from_restitution(self.restitution)
+        if self.friction < 0 or self.rolling_friction < 0:
+            raise ValueError(f"friction coefficients must be >= 0, got {self.friction}, "
+                             f"{self.rolling_friction}")
+
+
+@dataclass(frozen=True)
+class Plane:
+    """Infinite plane through ``point``; ``normal`` points into the fluid (the particle side)."""
+
+    point: tuple
+    normal: tuple
+    name: str = "plane"
+    contact: WallContact = WallContact()
+    wtype = 0
+
+    def params(self):
+        n = _unit(self.normal, "plane normal")
+        return np.array([*map(float, self.point), *n, 0, 0, 0, 0, 0, 0, 0])
+
+
+@dataclass(frozen=True)
+class Cylinder:
+    """Infinite cylinder of ``radius`` about the line through ``point`` along ``axis``.
+
+    ``inside=True``: particles move inside (a pipe/casing); ``False``: outside (a shaft/hub).
+    ``omega`` [rad/s]: the wall rotates about ``axis`` (right-hand rule) — its surface velocity
+    enters the tangential contact.
+    """
+
+    point: tuple
+    axis: tuple
+    radius: float
+    inside: bool = True
+    omega: float = 0.0
+    name: str = "cylinder"
+    contact: WallContact = WallContact()
+    wtype = 1
+
+    def params(self):
+        if not self.radius > 0:
+            raise ValueError(f"cylinder radius must be > 0, got {self.radius}")
+        e = _unit(self.axis, "cylinder axis")
+        return np.array([*map(float, self.point), *e, self.radius, -1.0 if self.inside else 1.0,
+                         self.omega, 0, 0, 0, 0, 0, 0, 0])
+
+
+@dataclass(frozen=True)
+class TriangleSurface:
+    """A triangulated surface (``triangles (nt, 3, 3)``), two-sided; contact with the nearest
+    triangle. Cost is O(nt) per particle near the surface's bounding box. Keep |v| dt < R so a
+    particle cannot cross the surface within one flow step."""
+
+    triangles: np.ndarray
+    name: str = "surface"
+    contact: WallContact = WallContact()
+    wtype = 2
+
+    def __post_init__(self):
+        T = np.ascontiguousarray(np.asarray(self.triangles, float))
+        if T.ndim != 3 or T.shape[1:] != (3, 3) or len(T) == 0:
+            raise ValueError(f"triangles must have shape (nt, 3, 3), got {T.shape}")
+        object.__setattr__(self, "triangles", T)
+
+    @classmethod
+    def from_stl(cls, path, scale=1.0, **kw):
+        return cls(read_stl(path) * scale, **kw)
+
+    def params(self, first):
+        T = self.triangles
+        lo = T.reshape(-1, 3).min(0)
+        hi = T.reshape(-1, 3).max(0)
+        return np.array([first, len(T), *lo, *hi, 0, 0, 0, 0, 0, 0, 0], float)
+
+
+@dataclass(frozen=True)
+class Outlet:
+    """Exit surface: a plane through ``point`` with ``normal`` into the domain; a particle whose
+    centre crosses it leaves and is recorded with this outlet's ``name``."""
+
+    point: tuple
+    normal: tuple
+    name: str = "outlet"
+    wtype = 3
+    contact = None
+
+    def params(self):
+        n = _unit(self.normal, "outlet normal")
+        return np.array([*map(float, self.point), *n, 0, 0, 0, 0, 0, 0, 0])
+
+
+def read_stl(path):
+    """Triangles (nt, 3, 3) from an ASCII or binary STL file."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if len(data) >= 84:
+        nt = struct.unpack("<I", data[80:84])[0]
+        if len(data) == 84 + 50 * nt:
+            rec = np.frombuffer(data, dtype=np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)),
+                                                      ("a", "<u2")]), count=nt, offset=84)
+            return rec["v"].astype(float)
+    text = data.decode("ascii", errors="replace")
+    if not text.lstrip().lower().startswith("solid"):
+        raise ValueError(f"{path}: neither a binary STL (size mismatch) nor an ASCII STL")
+    verts = []
+    for line in text.splitlines():
+        p = line.split()
+        if p and p[0].lower() == "vertex":
+            verts.append([float(c) for c in p[1:4]])
+    if not verts or len(verts) % 3:
+        raise ValueError(f"{path}: ASCII STL with {len(verts)} vertices (not a multiple of 3)")
+    return np.asarray(verts, float).reshape(-1, 3, 3)
+
+
+def write_stl_ascii(path, triangles, name="partrom"):
+    T = np.asarray(triangles, float)
+    with open(path, "w") as f:
+        f.write(f"solid {name}\n")
+        for t in T:
+            n = np.cross(t[1] - t[0], t[2] - t[0])
+            n = n / (np.linalg.norm(n) or 1.0)
+            f.write(f"  facet normal {n[0]:e} {n[1]:e} {n[2]:e}\n    outer loop\n")
+            for v in t:
+                f.write(f"      vertex {v[0]:.9e} {v[1]:.9e} {v[2]:.9e}\n")
+            f.write("    endloop\n  endfacet\n")
+        f.write(f"endsolid {name}\n")
+
+
+def write_stl_binary(path, triangles):
+    T = np.asarray(triangles, np.float32)
+    rec = np.zeros(len(T), dtype=np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]))
+    rec["v"] = T
+    with open(path, "wb") as f:
+        f.write(b"partrom binary stl".ljust(80, b" "))
+        f.write(struct.pack("<I", len(T)))
+        f.write(rec.tobytes())

@@ -1,0 +1,354 @@
+r"""Prescribed (one-way) fluid velocity fields: analytic, gridded (trilinear), imported, user function.
+
+Every field is a frozen dataclass with
+
+- ``kind`` (an integer the numba kernels dispatch on) and ``params()`` -> float vector;
+- ``evaluate(x)`` -> ``(u, J)`` in numpy for points ``x (n, 3)``: velocity ``u (n, 3)`` and velocity
+  gradient ``J (n, 3, 3)``, ``J[:, i, j] = du_i/dx_j``; the kernels implement the same formulas and the
+  tests check one against the other.
+
+Fields are steady (:math:`\partial u/\partial t = 0`), so the fluid acceleration is
+:math:`Du/Dt = J u`. The axisymmetric fields are about the axis parallel to z through (cx, cy).
+Outside a gridded field's box the field is undefined: the tracker removes the particle with exit
+``"left-field"``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["Uniform", "Poiseuille", "SolidBodyRotation", "RankineVortex", "BurgersVortex",
+           "Gridded", "user_function_field", "gridded_from_vtk", "gridded_from_npz", "FIELD_TYPES",
+           "make_field"]
+
+UNIFORM, POISEUILLE, SOLID_BODY, RANKINE, BURGERS, GRIDDED = range(6)
+
+
+def _zeros_J(n):
+    return np.zeros((n, 3, 3))
+
+
+def _xy(x, cx, cy):
+    x = np.atleast_2d(np.asarray(x, dtype=float))
+    return x, x[:, 0] - cx, x[:, 1] - cy
+
+
+@dataclass(frozen=True)
+class Uniform:
+    """:math:`u = U` everywhere."""
+
+    velocity: tuple = (0.0, 0.0, 0.0)
+    kind = UNIFORM
+
+    def params(self):
+        return np.array([*map(float, self.velocity)] + [0.0] * 5)
+
+    def evaluate(self, x):
+        x = np.atleast_2d(np.asarray(x, dtype=float))
+        return np.broadcast_to(np.asarray(self.velocity, float), x.shape).copy(), _zeros_J(len(x))
+
+
+@dataclass(frozen=True)
+class Poiseuille:
+    r"""Pipe flow along +z, :math:`u_z = U_{max}(1 - r^2/R^2)` for :math:`r < R`, 0 outside (r from
+    the axis through (cx, cy)). Mean velocity :math:`U_{max}/2`."""
+
+    u_max: float
+    radius: float
+    center: tuple = (0.0, 0.0)
+    kind = POISEUILLE
+
+    def __post_init__(self):
+        if not self.radius > 0:
+            raise ValueError(f"Poiseuille radius must be > 0, got {self.radius}")
+
+    def params(self):
+        return np.array([self.center[0], self.center[1], self.u_max, self.radius, 0, 0, 0, 0], float)
+
+    def evaluate(self, x):
+        x, dx, dy = _xy(x, *self.center)
+        R2 = self.radius ** 2
+        inside = dx * dx + dy * dy < R2
+        u = np.zeros_like(x)
+        J = _zeros_J(len(x))
+        u[:, 2] = np.where(inside, self.u_max * (1 - (dx * dx + dy * dy) / R2), 0.0)
+        J[:, 2, 0] = np.where(inside, -2 * self.u_max * dx / R2, 0.0)
+        J[:, 2, 1] = np.where(inside, -2 * self.u_max * dy / R2, 0.0)
+        return u, J
+
+
+@dataclass(frozen=True)
+class SolidBodyRotation:
+    r""":math:`u = \Omega \hat z \times (x - c)`: rigid rotation at angular velocity ``omega`` [rad/s]."""
+
+    omega: float
+    center: tuple = (0.0, 0.0)
+    kind = SOLID_BODY
+
+    def params(self):
+        return np.array([self.center[0], self.center[1], self.omega, 0, 0, 0, 0, 0], float)
+
+    def evaluate(self, x):
+        x, dx, dy = _xy(x, *self.center)
+        u = np.zeros_like(x)
+        u[:, 0] = -self.omega * dy
+        u[:, 1] = self.omega * dx
+        J = _zeros_J(len(x))
+        J[:, 0, 1] = -self.omega
+        J[:, 1, 0] = self.omega
+        return u, J
+
+
+@dataclass(frozen=True)
+class RankineVortex:
+    r"""Rankine vortex of circulation :math:`\Gamma` and core radius :math:`r_c`:
+    :math:`u_\theta = \Gamma r/(2\pi r_c^2)` for :math:`r \le r_c`, :math:`\Gamma/(2\pi r)` outside."""
+
+    circulation: float
+    core_radius: float
+    center: tuple = (0.0, 0.0)
+    kind = RANKINE
+
+    def __post_init__(self):
+        if not self.core_radius > 0:
+            raise ValueError(f"Rankine core_radius must be > 0, got {self.core_radius}")
+
+    def params(self):
+        return np.array([self.center[0], self.center[1], self.circulation, self.core_radius,
+                         0, 0, 0, 0], float)
+
+    def evaluate(self, x):
+        x, dx, dy = _xy(x, *self.center)
+        k = self.circulation / (2 * math.pi)
+        s = dx * dx + dy * dy
+        rc2 = self.core_radius ** 2
+        inside = s <= rc2
+        ss = np.where(inside, 1.0, s)
+        g = np.where(inside, k / rc2, k / ss)            # u_theta / r
+        gp = np.where(inside, 0.0, -k / ss ** 2)          # dg/ds
+        return _swirl(x, dx, dy, g, gp)
+
+
+def _swirl(x, dx, dy, g, gp):
+    u = np.zeros_like(x)
+    J = _zeros_J(len(x))
+    u[:, 0] = -g * dy
+    u[:, 1] = g * dx
+    J[:, 0, 0] = -2 * gp * dx * dy
+    J[:, 0, 1] = -g - 2 * gp * dy * dy
+    J[:, 1, 0] = g + 2 * gp * dx * dx
+    J[:, 1, 1] = 2 * gp * dx * dy
+    return u, J
+
+
+@dataclass(frozen=True)
+class BurgersVortex:
+    r"""Burgers vortex: :math:`u_r = -a r/2`, :math:`u_z = a z`,
+    :math:`u_\theta = \frac{\Gamma}{2\pi r}(1 - e^{-r^2/\delta^2})`, :math:`\delta^2 = 4\nu/a`
+    (an exact Navier–Stokes solution; Burgers 1948, Adv. Appl. Mech. 1, 171)."""
+
+    circulation: float
+    strain: float
+    nu: float
+    center: tuple = (0.0, 0.0)
+    kind = BURGERS
+
+    def __post_init__(self):
+        if not (self.strain > 0 and self.nu > 0):
+            raise ValueError(f"Burgers strain and nu must be > 0, got {self.strain}, {self.nu}")
+
+    @property
+    def delta2(self):
+        return 4 * self.nu / self.strain
+
+    def params(self):
+        return np.array([self.center[0], self.center[1], self.circulation, self.strain,
+                         self.delta2, 0, 0, 0], float)
+
+    def evaluate(self, x):
+        x, dx, dy = _xy(x, *self.center)
+        k = self.circulation / (2 * math.pi)
+        d2 = self.delta2
+        s = dx * dx + dy * dy
+        q = s / d2
+        small = q < 1e-4
+        qs = np.where(small, 1.0, q)
+        ex = np.exp(-qs)
+        g = np.where(small, k / d2 * (1 - q / 2 + q * q / 6), k * (1 - ex) / (qs * d2))
+        gp = np.where(small, k / d2 ** 2 * (-0.5 + q / 3),
+                      k * (ex * qs - (1 - ex)) / (qs * qs * d2 * d2))
+        u, J = _swirl(x, dx, dy, g, gp)
+        a = self.strain
+        u[:, 0] += -0.5 * a * dx
+        u[:, 1] += -0.5 * a * dy
+        u[:, 2] = a * x[:, 2]
+        J[:, 0, 0] += -0.5 * a
+        J[:, 1, 1] += -0.5 * a
+        J[:, 2, 2] = a
+        return u, J
+
+
+@dataclass(frozen=True)
+class Gridded:
+    """Velocity on the nodes of a uniform grid, trilinear in each cell.
+
+    ``values (nx, ny, nz, 3)`` at nodes ``origin + (i, j, k) * spacing``; the gradient is the exact
+    derivative of the trilinear interpolant (piecewise constant along each axis direction).
+    """
+
+    values: np.ndarray = field(repr=False)
+    origin: tuple
+    spacing: tuple
+    kind = GRIDDED
+
+    def __post_init__(self):
+        v = np.ascontiguousarray(np.asarray(self.values, dtype=float))
+        if v.ndim != 4 or v.shape[3] != 3 or min(v.shape[:3]) < 2:
+            raise ValueError(f"gridded values must have shape (nx, ny, nz, 3) with n >= 2, "
+                             f"got {v.shape}")
+        if not np.all(np.isfinite(v)):
+            raise ValueError("gridded values contain NaN/inf")
+        if len(self.spacing) != 3 or min(self.spacing) <= 0:
+            raise ValueError(f"grid spacing must be three positive numbers, got {self.spacing}")
+        object.__setattr__(self, "values", v)
+
+    @property
+    def shape(self):
+        return self.values.shape[:3]
+
+    @property
+    def upper(self):
+        return tuple(o + (n - 1) * h for o, n, h in zip(self.origin, self.shape, self.spacing))
+
+    def params(self):
+        return np.array([*self.origin, *self.spacing, 0, 0], float)
+
+    def evaluate(self, x):
+        """Trilinear velocity and gradient; NaN outside the box."""
+        x = np.atleast_2d(np.asarray(x, dtype=float))
+        o = np.asarray(self.origin, float)
+        h = np.asarray(self.spacing, float)
+        n = np.asarray(self.shape)
+        f = (x - o) / h
+        i = np.floor(f).astype(int)
+        i = np.where(f == n - 1, n - 2, i)
+        out = np.any((i < 0) | (i > n - 2), axis=1)
+        i = np.clip(i, 0, n - 2)
+        t = f - i
+        V = self.values
+        u = np.zeros_like(x)
+        J = _zeros_J(len(x))
+        for a in (0, 1):
+            wa = t[:, 0] if a else 1 - t[:, 0]
+            da = (1 if a else -1) / h[0]
+            for b in (0, 1):
+                wb = t[:, 1] if b else 1 - t[:, 1]
+                db = (1 if b else -1) / h[1]
+                for c in (0, 1):
+                    wc = t[:, 2] if c else 1 - t[:, 2]
+                    dc = (1 if c else -1) / h[2]
+                    val = V[i[:, 0] + a, i[:, 1] + b, i[:, 2] + c]
+                    u += (wa * wb * wc)[:, None] * val
+                    J[:, :, 0] += (da * wb * wc)[:, None] * val
+                    J[:, :, 1] += (wa * db * wc)[:, None] * val
+                    J[:, :, 2] += (wa * wb * dc)[:, None] * val
+        u[out] = np.nan
+        J[out] = np.nan
+        return u, J
+
+    @classmethod
+    def sample(cls, fld, lower, upper, shape):
+        """Sample any field with ``evaluate`` (or a callable ``u(x) -> (n, 3)``) onto a grid."""
+        lower = np.asarray(lower, float)
+        upper = np.asarray(upper, float)
+        shape = tuple(int(s) for s in shape)
+        if len(shape) != 3 or min(shape) < 2 or np.any(upper <= lower):
+            raise ValueError(f"grid needs shape of three ints >= 2 and upper > lower, got "
+                             f"shape={shape}, lower={lower.tolist()}, upper={upper.tolist()}")
+        axes = [np.linspace(lo, hi, s) for lo, hi, s in zip(lower, upper, shape)]
+        X = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        u = fld.evaluate(X)[0] if hasattr(fld, "evaluate") else np.asarray(fld(X), float)
+        if u.shape != X.shape:
+            raise ValueError(f"user velocity function must return shape (n, 3), got {u.shape}")
+        return cls(u.reshape(*shape, 3), tuple(lower), tuple((upper - lower) / (np.array(shape) - 1)))
+
+
+def user_function_field(fn, lower, upper, shape):
+    """A user function ``u(x)`` (``x (n, 3)`` -> ``(n, 3)``, numpy-vectorised) sampled onto a grid
+    and interpolated trilinearly (the kernels cannot call Python; refine ``shape`` to converge)."""
+    return Gridded.sample(fn, lower, upper, shape)
+
+
+def gridded_from_npz(path, key="velocity"):
+    """Load ``velocity (nx, ny, nz, 3)``, ``origin (3,)``, ``spacing (3,)`` from an ``.npz``."""
+    with np.load(path, allow_pickle=False) as z:
+        missing = [k for k in (key, "origin", "spacing") if k not in z.files]
+        if missing:
+            raise ValueError(f"{path}: missing arrays {missing}; need {key!r}, 'origin', 'spacing'")
+        return Gridded(z[key], tuple(z["origin"]), tuple(z["spacing"]))
+
+
+def gridded_from_vtk(path, name=None, shape=None, tol=1e-9):
+    """Import point velocity data from a VTK/VTU/any meshio-readable file.
+
+    If the points form a full rectilinear lattice with uniform spacing they are used as the grid
+    directly; otherwise (an unstructured CFD export) the data are resampled by linear interpolation on
+    the Delaunay triangulation (scipy ``LinearNDInterpolator``) onto a uniform grid of ``shape``
+    (default: about as many nodes as points) spanning the bounding box; nodes outside the convex hull
+    get zero velocity.
+    """
+    import meshio
+
+    m = meshio.read(path)
+    pdata = m.point_data
+    vecs = [k for k, a in pdata.items() if a.ndim == 2 and a.shape[1] == 3]
+    if name is None:
+        for cand in ("U", "u", "velocity", "Velocity"):
+            if cand in pdata:
+                name = cand
+                break
+        else:
+            if not vecs:
+                raise ValueError(f"{path}: no 3-component point data; arrays: {list(pdata)}")
+            name = vecs[0]
+    if name not in pdata:
+        raise ValueError(f"{path}: no point array {name!r}; vector arrays: {vecs}")
+    pts = np.asarray(m.points, float)
+    if pts.shape[1] == 2:
+        pts = np.column_stack([pts, np.zeros(len(pts))])
+    U = np.asarray(pdata[name], float)
+    axes = [np.unique(np.round(pts[:, k] / tol) * tol) for k in range(3)]
+    if np.prod([len(a) for a in axes]) == len(pts) and all(len(a) >= 2 for a in axes):
+        hs = [np.diff(a) for a in axes]
+        if all(np.allclose(h, h[0], rtol=1e-6) for h in hs):
+            idx = [np.clip(np.searchsorted(a, p - 0.5 * h[0]), 0, len(a) - 1)
+                   for a, p, h in zip(axes, pts.T, hs)]
+            V = np.zeros((len(axes[0]), len(axes[1]), len(axes[2]), 3))
+            V[idx[0], idx[1], idx[2]] = U
+            return Gridded(V, tuple(a[0] for a in axes), tuple(h[0] for h in hs))
+    from scipy.interpolate import LinearNDInterpolator
+
+    lower, upper = pts.min(0), pts.max(0)
+    if shape is None:
+        n = max(2, int(round(len(pts) ** (1 / 3))))
+        shape = (n, n, n)
+    interp = LinearNDInterpolator(pts, U, fill_value=0.0)
+    return Gridded.sample(lambda X: interp(X), lower, upper, shape)
+
+
+FIELD_TYPES = {
+    "uniform": Uniform, "poiseuille": Poiseuille, "solid-body-rotation": SolidBodyRotation,
+    "rankine": RankineVortex, "burgers": BurgersVortex,
+}
+
+
+def make_field(kind, **kw):
+    """Analytic field by registry name; unknown names list the valid ones."""
+    try:
+        cls = FIELD_TYPES[kind]
+    except KeyError:
+        raise ValueError(f"unknown field type {kind!r}; valid types are: "
+                         f"{', '.join(sorted(FIELD_TYPES) + ['gridded', 'user'])}") from None
+    return cls(**kw)

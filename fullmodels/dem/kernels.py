@@ -1,0 +1,727 @@
+r"""numba kernels of the one-way tracker (imported lazily by :mod:`fullmodels.dem.tracking`).
+
+Per particle and sub-step of length :math:`h` (velocity-Verlet splitting around an exponential
+flow step):
+
+1. half kick with the contact force/torque of the previous evaluation;
+2. flow step: the particle equation :math:`m_e \dot v = S_p(u - v) + F_{ex}` is written as
+   :math:`\dot v = a - Bv` with :math:`B = S_p/m_e` (drag, implicit) and :math:`a` the explicit
+   rest, both frozen over the step, and integrated exactly (OpenFOAM ``analytical`` scheme):
+   :math:`v_1 = v_0 e^{-Bh} + a h\,\varphi_1`, :math:`x_1 = x_0 + h(v_0\varphi_1 + a h\varphi_2)`,
+   :math:`\varphi_1 = (1 - e^{-z})/z`, :math:`\varphi_2 = (z - 1 + e^{-z})/z^2`, :math:`z = Bh`.
+   Unconditionally stable for :math:`\tau_p \ll h`; exact for a constant fluid velocity. Scheme
+   ``midpoint`` re-evaluates :math:`a, B` at the predicted half-step state (exponential midpoint,
+   second order). The spin follows the same scheme with the viscous torque implicit;
+3. contact forces at the new position (walls; particle pairs in :func:`pp_forces`);
+4. half kick.
+
+:math:`m_e = m + C_{vm}\rho_f V` (virtual mass implicit part, OpenFOAM ``massAdd``).
+Far from every wall a flow step is one sub-step; within reach of a wall it is split into
+``nsub`` sub-steps (``nsub = ceil(dt / dt_contact)``; see :mod:`fullmodels.dem.contacts`).
+"""
+import math
+
+import numba
+import numpy as np
+
+from . import drag as _drag
+
+# force flags (bit set), keep in sync with forces.FORCES
+F_PRESSURE, F_VMASS, F_SAFFMAN, F_MAGNUS, F_TORQUE, F_GRAVITY, F_BUOYANCY = (1, 2, 4, 8, 16, 32, 64)
+NEEDS_GRAD = F_PRESSURE | F_VMASS | F_SAFFMAN | F_MAGNUS | F_TORQUE
+# wall types
+W_PLANE, W_CYLINDER, W_MESH, W_OUTLET = 0, 1, 2, 3
+EXIT_NONE, EXIT_FIELD = -1, -2
+
+_jit = numba.njit(cache=True)
+_jit_inline = numba.njit(cache=True, inline="always")
+
+_cdre_funcs = [_jit(law.cdre_fn) for law in sorted(_drag.DRAG_LAWS.values(),
+                                                      key=lambda l: l.law_id)]
+(_c0, _c1, _c2, _c3, _c4, _c5, _c6, _c7) = _cdre_funcs
+
+
+@_jit
+def cdre(law, re, p):
+    """Cd*Re of drag law ``law`` (its ``law_id``), the registry functions compiled by numba."""
+    if law == 0:
+        return _c0(re, p)
+    elif law == 1:
+        return _c1(re, p)
+    elif law == 2:
+        return _c2(re, p)
+    elif law == 3:
+        return _c3(re, p)
+    elif law == 4:
+        return _c4(re, p)
+    elif law == 5:
+        return _c5(re, p)
+    elif law == 6:
+        return _c6(re, p)
+    else:
+        return _c7(re, p)
+
+
+@_jit
+def cdre_vec(law, re, p):
+    out = np.empty_like(re)
+    for i in range(re.size):
+        out[i] = cdre(law, re[i], p)
+    return out
+
+
+# ------------------------------------------------------------------------------------------
+# fluid fields: returns (ok, u0, u1, u2, J00, J01, J02, J10, J11, J12, J20, J21, J22)
+# ------------------------------------------------------------------------------------------
+
+@_jit_inline
+def _swirl(dx, dy, g, gp):
+    return (-g * dy, g * dx, -2 * gp * dx * dy, -g - 2 * gp * dy * dy, g + 2 * gp * dx * dx,
+            2 * gp * dx * dy)
+
+
+@_jit
+def field_eval(kind, fp, grid, x0, x1, x2):
+    z = 0.0
+    if kind == 0:
+        return True, fp[0], fp[1], fp[2], z, z, z, z, z, z, z, z, z
+    if kind == 5:
+        return _trilinear(fp, grid, x0, x1, x2)
+    dx = x0 - fp[0]
+    dy = x1 - fp[1]
+    s = dx * dx + dy * dy
+    if kind == 1:  # Poiseuille along z
+        R2 = fp[3] * fp[3]
+        if s < R2:
+            um = fp[2]
+            return (True, z, z, um * (1 - s / R2), z, z, z, z, z, z,
+                    -2 * um * dx / R2, -2 * um * dy / R2, z)
+        return True, z, z, z, z, z, z, z, z, z, z, z, z
+    if kind == 2:  # solid body
+        om = fp[2]
+        return True, -om * dy, om * dx, z, z, -om, z, om, z, z, z, z, z
+    k = fp[2] / (2 * math.pi)
+    if kind == 3:  # Rankine
+        rc2 = fp[3] * fp[3]
+        if s <= rc2:
+            g = k / rc2
+            gp = 0.0
+        else:
+            g = k / s
+            gp = -k / (s * s)
+        u0, u1, j00, j01, j10, j11 = _swirl(dx, dy, g, gp)
+        return True, u0, u1, z, j00, j01, z, j10, j11, z, z, z, z
+    # Burgers
+    a = fp[3]
+    d2 = fp[4]
+    q = s / d2
+    if q < 1e-4:
+        g = k / d2 * (1 - q / 2 + q * q / 6)
+        gp = k / (d2 * d2) * (-0.5 + q / 3)
+    else:
+        ex = math.exp(-q)
+        g = k * (1 - ex) / (q * d2)
+        gp = k * (ex * q - (1 - ex)) / (q * q * d2 * d2)
+    u0, u1, j00, j01, j10, j11 = _swirl(dx, dy, g, gp)
+    return (True, u0 - 0.5 * a * dx, u1 - 0.5 * a * dy, a * x2, j00 - 0.5 * a, j01, z, j10,
+            j11 - 0.5 * a, z, z, z, a)
+
+
+@_jit
+def _trilinear(fp, V, x0, x1, x2):
+    nx, ny, nz = V.shape[0], V.shape[1], V.shape[2]
+    fx = (x0 - fp[0]) / fp[3]
+    fy = (x1 - fp[1]) / fp[4]
+    fz = (x2 - fp[2]) / fp[5]
+    z = 0.0
+    if not (fx >= 0.0 and fx <= nx - 1 and fy >= 0.0 and fy <= ny - 1 and fz >= 0.0
+            and fz <= nz - 1):
+        return False, z, z, z, z, z, z, z, z, z, z, z, z
+    i = min(int(fx), nx - 2)
+    j = min(int(fy), ny - 2)
+    k = min(int(fz), nz - 2)
+    tx = fx - i
+    ty = fy - j
+    tz = fz - k
+    ix = 1.0 / fp[3]
+    iy = 1.0 / fp[4]
+    iz = 1.0 / fp[5]
+    u0 = u1 = u2 = 0.0
+    j00 = j01 = j02 = j10 = j11 = j12 = j20 = j21 = j22 = 0.0
+    for a in range(2):
+        wa = tx if a else 1.0 - tx
+        da = ix if a else -ix
+        for b in range(2):
+            wb = ty if b else 1.0 - ty
+            db = iy if b else -iy
+            for c in range(2):
+                wc = tz if c else 1.0 - tz
+                dc = iz if c else -iz
+                w = wa * wb * wc
+                gx = da * wb * wc
+                gy = wa * db * wc
+                gz = wa * wb * dc
+                v0 = V[i + a, j + b, k + c, 0]
+                v1 = V[i + a, j + b, k + c, 1]
+                v2 = V[i + a, j + b, k + c, 2]
+                u0 += w * v0
+                u1 += w * v1
+                u2 += w * v2
+                j00 += gx * v0
+                j01 += gy * v0
+                j02 += gz * v0
+                j10 += gx * v1
+                j11 += gy * v1
+                j12 += gz * v1
+                j20 += gx * v2
+                j21 += gy * v2
+                j22 += gz * v2
+    return True, u0, u1, u2, j00, j01, j02, j10, j11, j12, j20, j21, j22
+
+
+@_jit
+def field_eval_many(kind, fp, grid, x):
+    n = x.shape[0]
+    u = np.empty((n, 3))
+    J = np.empty((n, 3, 3))
+    for i in range(n):
+        r = field_eval(kind, fp, grid, x[i, 0], x[i, 1], x[i, 2])
+        if not r[0]:
+            u[i, :] = np.nan
+            J[i, :, :] = np.nan
+            continue
+        u[i, 0], u[i, 1], u[i, 2] = r[1], r[2], r[3]
+        J[i, 0, 0], J[i, 0, 1], J[i, 0, 2] = r[4], r[5], r[6]
+        J[i, 1, 0], J[i, 1, 1], J[i, 1, 2] = r[7], r[8], r[9]
+        J[i, 2, 0], J[i, 2, 1], J[i, 2, 2] = r[10], r[11], r[12]
+    return u, J
+
+
+# ------------------------------------------------------------------------------------------
+# flow forces -> (ok, a0, a1, a2, B, aw0, aw1, aw2, Bw, Re)
+# ------------------------------------------------------------------------------------------
+
+@_jit_inline
+def _phi(z):
+    if z < 1e-5:
+        return 1.0 - z / 2 + z * z / 6, 0.5 - z / 6 + z * z / 24, 1.0 - z + z * z / 2
+    e = math.exp(-z)
+    return (1.0 - e) / z, (z - 1.0 + e) / (z * z), e
+
+
+@_jit
+def flow_rates(kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu,
+               x0, x1, x2, v0, v1, v2, w0, w1, w2, d, rho_p):
+    """Explicit acceleration a, implicit rate B (translation), and the same for spin."""
+    r = field_eval(kind, fp, grid, x0, x1, x2)
+    if not r[0]:
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    u0, u1, u2 = r[1], r[2], r[3]
+    vol = math.pi * d * d * d / 6.0
+    m = rho_p * vol
+    mf = rho_f * vol
+    s0 = u0 - v0
+    s1 = u1 - v1
+    s2 = u2 - v2
+    sn = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+    Re = rho_f * sn * d / mu
+    Sp = 3.0 * math.pi * mu * d * cdre(law, Re, dp) / 24.0
+    cv = cvm if (flags & F_VMASS) else 0.0
+    me = m + cv * mf
+    f0 = Sp * u0
+    f1 = Sp * u1
+    f2 = Sp * u2
+    if flags & F_GRAVITY:
+        f0 += m * g[0]
+        f1 += m * g[1]
+        f2 += m * g[2]
+    if flags & F_BUOYANCY:
+        f0 -= mf * g[0]
+        f1 -= mf * g[1]
+        f2 -= mf * g[2]
+    # centrifugal acceleration of the frame  c = Om x (Om x x)
+    oc0 = Om[1] * x2 - Om[2] * x1
+    oc1 = Om[2] * x0 - Om[0] * x2
+    oc2 = Om[0] * x1 - Om[1] * x0
+    cen0 = Om[1] * oc2 - Om[2] * oc1
+    cen1 = Om[2] * oc0 - Om[0] * oc2
+    cen2 = Om[0] * oc1 - Om[1] * oc0
+    aw0 = aw1 = aw2 = 0.0
+    Bw = 0.0
+    if flags & NEEDS_GRAD:
+        j00, j01, j02, j10, j11, j12, j20, j21, j22 = (r[4], r[5], r[6], r[7], r[8], r[9],
+                                                       r[10], r[11], r[12])
+        # vorticity of the fluid (absolute: relative + 2 Om)
+        o0 = j21 - j12 + 2 * Om[0]
+        o1 = j02 - j20 + 2 * Om[1]
+        o2 = j10 - j01 + 2 * Om[2]
+        cpg = (1.0 if (flags & F_PRESSURE) else 0.0) + cv
+        if cpg != 0.0:
+            # absolute fluid acceleration  Du/Dt|rel + 2 Om x u + Om x (Om x x)
+            af0 = j00 * u0 + j01 * u1 + j02 * u2 + 2 * (Om[1] * u2 - Om[2] * u1) + cen0
+            af1 = j10 * u0 + j11 * u1 + j12 * u2 + 2 * (Om[2] * u0 - Om[0] * u2) + cen1
+            af2 = j20 * u0 + j21 * u1 + j22 * u2 + 2 * (Om[0] * u1 - Om[1] * u0) + cen2
+            f0 += cpg * mf * af0
+            f1 += cpg * mf * af1
+            f2 += cpg * mf * af2
+        on = math.sqrt(o0 * o0 + o1 * o1 + o2 * o2)
+        if (flags & F_SAFFMAN) and on > 0.0 and sn > 0.0:
+            # Saffman-Mei lift (OpenFOAM SaffmanMeiLiftForce): F = rho_f V Cl (u - v) x omega
+            Rew = rho_f * on * d * d / mu
+            beta = Rew / (2.0 * Re)
+            alpha = 0.3314 * math.sqrt(beta)
+            f = (1.0 - alpha) * math.exp(-0.1 * Re) + alpha
+            if Re < 40.0:
+                Cld = 6.46 * f
+            else:
+                Cld = 6.46 * 0.0524 * math.sqrt(beta * Re)
+            Cl = 3.0 * Cld / (2.0 * math.pi * math.sqrt(Rew))
+            c = mf * Cl
+            f0 += c * (s1 * o2 - s2 * o1)
+            f1 += c * (s2 * o0 - s0 * o2)
+            f2 += c * (s0 * o1 - s1 * o0)
+        # spin relative to the fluid: Om_rel = omega_f/2 - omega_p (both relative to the frame)
+        q0 = 0.5 * (j21 - j12) - w0
+        q1 = 0.5 * (j02 - j20) - w1
+        q2 = 0.5 * (j10 - j01) - w2
+        qn = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2)
+        Rer = rho_f * qn * d * d / mu
+        if (flags & F_MAGNUS) and qn > 0.0 and sn > 0.0:
+            # Oesterle & Bui Dinh (1998): F = pi/8 d^2 rho_f C_LR |w| (Om_rel x w)/|Om_rel|
+            # C_LR |w| = 0.45 |w| + (Re_r mu/(rho_f d) - 0.45 |w|) exp(-0.05684 Re_r^0.4 Re^0.3)
+            clw = 0.45 * sn + (Rer * mu / (rho_f * d) - 0.45 * sn) * math.exp(
+                -0.05684 * Rer ** 0.4 * Re ** 0.3)
+            c = math.pi / 8.0 * d * d * rho_f * clw / qn
+            f0 += c * (q1 * s2 - q2 * s1)
+            f1 += c * (q2 * s0 - q0 * s2)
+            f2 += c * (q0 * s1 - q1 * s0)
+        if flags & F_TORQUE:
+            # Rubinow-Keller T = pi mu d^3 Om_rel, times Loth's (1 + 5/(64 pi) Re_r^0.6)
+            I = 0.1 * m * d * d
+            kap = math.pi * mu * d * d * d * (1.0 + 5.0 / (64.0 * math.pi) * Rer ** 0.6)
+            Bw = kap / I
+            aw0 = Bw * 0.5 * (j21 - j12)
+            aw1 = Bw * 0.5 * (j02 - j20)
+            aw2 = Bw * 0.5 * (j10 - j01)
+    # frame spin: d(omega_rel)/dt gets -Om x omega_rel
+    aw0 -= Om[1] * w2 - Om[2] * w1
+    aw1 -= Om[2] * w0 - Om[0] * w2
+    aw2 -= Om[0] * w1 - Om[1] * w0
+    # rotating frame: -2 Om x v - Om x (Om x x)
+    a0 = f0 / me - 2 * (Om[1] * v2 - Om[2] * v1) - cen0
+    a1 = f1 / me - 2 * (Om[2] * v0 - Om[0] * v2) - cen1
+    a2 = f2 / me - 2 * (Om[0] * v1 - Om[1] * v0) - cen2
+    return True, a0, a1, a2, Sp / me, aw0, aw1, aw2, Bw, Re
+
+
+# ------------------------------------------------------------------------------------------
+# walls -> (gap, n0, n1, n2, vw0, vw1, vw2, om_w0, om_w1, om_w2); gap = distance - R
+# ------------------------------------------------------------------------------------------
+
+@_jit
+def _closest_on_triangle(px, py, pz, T):
+    """Closest point to p on triangle T (3, 3) (Ericson, Real-Time Collision Detection 5.1.5)."""
+    ax, ay, az = T[0, 0], T[0, 1], T[0, 2]
+    abx, aby, abz = T[1, 0] - ax, T[1, 1] - ay, T[1, 2] - az
+    acx, acy, acz = T[2, 0] - ax, T[2, 1] - ay, T[2, 2] - az
+    apx, apy, apz = px - ax, py - ay, pz - az
+    d1 = abx * apx + aby * apy + abz * apz
+    d2 = acx * apx + acy * apy + acz * apz
+    if d1 <= 0.0 and d2 <= 0.0:
+        return ax, ay, az
+    bpx, bpy, bpz = px - T[1, 0], py - T[1, 1], pz - T[1, 2]
+    d3 = abx * bpx + aby * bpy + abz * bpz
+    d4 = acx * bpx + acy * bpy + acz * bpz
+    if d3 >= 0.0 and d4 <= d3:
+        return T[1, 0], T[1, 1], T[1, 2]
+    vc = d1 * d4 - d3 * d2
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+        v = d1 / (d1 - d3)
+        return ax + v * abx, ay + v * aby, az + v * abz
+    cpx, cpy, cpz = px - T[2, 0], py - T[2, 1], pz - T[2, 2]
+    d5 = abx * cpx + aby * cpy + abz * cpz
+    d6 = acx * cpx + acy * cpy + acz * cpz
+    if d6 >= 0.0 and d5 <= d6:
+        return T[2, 0], T[2, 1], T[2, 2]
+    vb = d5 * d2 - d1 * d6
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+        w = d2 / (d2 - d6)
+        return ax + w * acx, ay + w * acy, az + w * acz
+    va = d3 * d6 - d5 * d4
+    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
+        w = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        return (T[1, 0] + w * (T[2, 0] - T[1, 0]), T[1, 1] + w * (T[2, 1] - T[1, 1]),
+                T[1, 2] + w * (T[2, 2] - T[1, 2]))
+    den = 1.0 / (va + vb + vc)
+    v = vb * den
+    w = vc * den
+    return ax + abx * v + acx * w, ay + aby * v + acy * w, az + abz * v + acz * w
+
+
+@_jit
+def wall_gap(wt, wp, tris, x0, x1, x2, R):
+    """Gap (centre distance minus radius), unit normal from wall to particle, wall velocity at the
+    contact point and wall angular velocity."""
+    z = 0.0
+    if wt == W_PLANE or wt == W_OUTLET:
+        dist = (x0 - wp[0]) * wp[3] + (x1 - wp[1]) * wp[4] + (x2 - wp[2]) * wp[5]
+        return dist - R, wp[3], wp[4], wp[5], z, z, z, z, z, z
+    if wt == W_CYLINDER:
+        # wp: a(3) e(3) radius side omega ; side +1 particle outside, -1 inside
+        ex, ey, ez = wp[3], wp[4], wp[5]
+        rx, ry, rz = x0 - wp[0], x1 - wp[1], x2 - wp[2]
+        t = rx * ex + ry * ey + rz * ez
+        rx -= t * ex
+        ry -= t * ey
+        rz -= t * ez
+        r = math.sqrt(rx * rx + ry * ry + rz * rz)
+        if r > 0.0:
+            nx, ny, nz = rx / r, ry / r, rz / r
+        else:
+            nx, ny, nz = 1.0, 0.0, 0.0
+        side = wp[7]
+        if side > 0:
+            dist = r - wp[6]
+        else:
+            dist = wp[6] - r
+            nx, ny, nz = -nx, -ny, -nz
+        om = wp[8]
+        # wall velocity at the contact point c = x - R n  (relative to the axis point)
+        cx, cy, cz = rx + t * ex - R * nx, ry + t * ey - R * ny, rz + t * ez - R * nz
+        vw0 = om * (ey * cz - ez * cy)
+        vw1 = om * (ez * cx - ex * cz)
+        vw2 = om * (ex * cy - ey * cx)
+        return dist - R, nx, ny, nz, vw0, vw1, vw2, om * ex, om * ey, om * ez
+    # triangle mesh: wp[0], wp[1] = first triangle, count; wp[2:8] = bounding box
+    lo = int(wp[0])
+    cnt = int(wp[1])
+    bx = max(wp[2] - x0, 0.0, x0 - wp[5])
+    by = max(wp[3] - x1, 0.0, x1 - wp[6])
+    bz = max(wp[4] - x2, 0.0, x2 - wp[7])
+    best = math.sqrt(bx * bx + by * by + bz * bz)
+    if best > 4.0 * R + wp[8]:
+        return best - R, 1.0, 0.0, 0.0, z, z, z, z, z, z
+    best = 1e300
+    qx = qy = qz = 0.0
+    for it in range(lo, lo + cnt):
+        cx, cy, cz = _closest_on_triangle(x0, x1, x2, tris[it])
+        dd = (x0 - cx) ** 2 + (x1 - cy) ** 2 + (x2 - cz) ** 2
+        if dd < best:
+            best = dd
+            qx, qy, qz = cx, cy, cz
+    dist = math.sqrt(best)
+    if dist > 0.0:
+        return dist - R, (x0 - qx) / dist, (x1 - qy) / dist, (x2 - qz) / dist, z, z, z, z, z, z
+    return -R, 1.0, 0.0, 0.0, z, z, z, z, z, z
+
+
+# ------------------------------------------------------------------------------------------
+# Hertz-Mindlin contact with one wall (spring history in spr[3]); returns force, torque, |Fn|
+# ------------------------------------------------------------------------------------------
+
+@_jit
+def hertz_mindlin(delta, n0, n1, n2, vr0, vr1, vr2, wr0, wr1, wr2, R, m, Es, Gs, beta, mu_s,
+                  mu_r, clamp, h, spr):
+    """Hertz-Mindlin (seed 001 eqs. 5-6; LIGGGHTS normal_model_hertz): vr = relative velocity of
+    the particle's contact point to the other body, wr = relative spin, n from other body to
+    particle. Fn = 4/3 E* sqrt(R*) delta^1.5 - gamma_n v_n, gamma_n = -2 sqrt(5/6) beta sqrt(Sn m*),
+    Sn = 2 E* sqrt(R* delta); tangential spring kt = 8 G* sqrt(R* delta), same damping form, Coulomb
+    cap |Ft| <= mu |Fn|; rolling friction (CDT) M_r = -mu_r R* |Fn| w_rel/|w_rel|."""
+    sq = math.sqrt(R * delta)
+    vn = vr0 * n0 + vr1 * n1 + vr2 * n2
+    Sn = 2.0 * Es * sq
+    c56 = 2.0 * math.sqrt(5.0 / 6.0)
+    gn = -c56 * beta * math.sqrt(Sn * m)
+    Fn = 4.0 / 3.0 * Es * sq * delta - gn * vn
+    if clamp and Fn < 0.0:
+        Fn = 0.0
+    # tangential
+    vt0 = vr0 - vn * n0
+    vt1 = vr1 - vn * n1
+    vt2 = vr2 - vn * n2
+    # rotate the spring into the current tangent plane, keeping its length
+    s0, s1, s2 = spr[0], spr[1], spr[2]
+    sl = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+    sd = s0 * n0 + s1 * n1 + s2 * n2
+    s0 -= sd * n0
+    s1 -= sd * n1
+    s2 -= sd * n2
+    sl2 = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+    if sl2 > 0.0:
+        s0 *= sl / sl2
+        s1 *= sl / sl2
+        s2 *= sl / sl2
+    s0 += vt0 * h
+    s1 += vt1 * h
+    s2 += vt2 * h
+    St = 8.0 * Gs * sq
+    gt = -c56 * beta * math.sqrt(St * m)
+    ft0 = -St * s0 - gt * vt0
+    ft1 = -St * s1 - gt * vt1
+    ft2 = -St * s2 - gt * vt2
+    ftn = math.sqrt(ft0 * ft0 + ft1 * ft1 + ft2 * ft2)
+    cap = mu_s * abs(Fn)
+    if ftn > cap:
+        if ftn > 0.0:
+            sc = cap / ftn
+            ft0 *= sc
+            ft1 *= sc
+            ft2 *= sc
+        if St > 0.0:
+            s0 = -ft0 / St
+            s1 = -ft1 / St
+            s2 = -ft2 / St
+    spr[0], spr[1], spr[2] = s0, s1, s2
+    F0 = Fn * n0 + ft0
+    F1 = Fn * n1 + ft1
+    F2 = Fn * n2 + ft2
+    # torque of the tangential force about the centre: (-R n) x Ft
+    T0 = -R * (n1 * ft2 - n2 * ft1)
+    T1 = -R * (n2 * ft0 - n0 * ft2)
+    T2 = -R * (n0 * ft1 - n1 * ft0)
+    wn = math.sqrt(wr0 * wr0 + wr1 * wr1 + wr2 * wr2)
+    if mu_r > 0.0 and wn > 0.0:
+        Mr = mu_r * R * abs(Fn)
+        # do not reverse the spin within one step: |M_r| h <= I |w_rel|
+        Imax = 0.1 * m * (2 * R) ** 2 * wn / h
+        if Mr > Imax:
+            Mr = Imax
+        T0 -= Mr * wr0 / wn
+        T1 -= Mr * wr1 / wn
+        T2 -= Mr * wr2 / wn
+    return F0, F1, F2, T0, T1, T2, abs(Fn)
+
+
+# ------------------------------------------------------------------------------------------
+# the driver: particles independent (one-way, walls only)
+# ------------------------------------------------------------------------------------------
+
+@_jit
+def _beta(e):
+    if e <= 0.0:
+        return -1.0
+    le = math.log(e)
+    return le / math.sqrt(le * le + math.pi * math.pi)
+
+
+@_jit
+def _wall_contacts(i, x, v, w, d, m, Ep, nup, wt, wp, wm, tris, spr, incont, clamp, h, t,
+                   log, nlog, peakF, exit_id):
+    """Contact force and torque of all walls on particle i; updates springs and the impact log.
+    Returns (F0, F1, F2, T0, T1, T2, exited)."""
+    R = 0.5 * d
+    F0 = F1 = F2 = T0 = T1 = T2 = 0.0
+    nw = wt.shape[0]
+    K = log.shape[1]
+    for k in range(nw):
+        gap, n0, n1, n2, vw0, vw1, vw2, ow0, ow1, ow2 = wall_gap(wt[k], wp[k], tris,
+                                                                 x[i, 0], x[i, 1], x[i, 2], R)
+        if wt[k] == W_OUTLET:
+            if gap + R < 0.0:
+                exit_id[i] = k
+                return F0, F1, F2, T0, T1, T2, True
+            continue
+        if gap >= 0.0:
+            if incont[i, k] != 0:
+                incont[i, k] = 0
+                spr[i, k, 0] = spr[i, k, 1] = spr[i, k, 2] = 0.0
+            continue
+        delta = -gap
+        # contact-point velocity relative to the wall: v + w x (-R n) - v_wall
+        vr0 = v[i, 0] - R * (w[i, 1] * n2 - w[i, 2] * n1) - vw0
+        vr1 = v[i, 1] - R * (w[i, 2] * n0 - w[i, 0] * n2) - vw1
+        vr2 = v[i, 2] - R * (w[i, 0] * n1 - w[i, 1] * n0) - vw2
+        # effective moduli (wall: wm = E, nu, beta, mu, mu_r)
+        Ew, nuw = wm[k, 0], wm[k, 1]
+        Es = 1.0 / ((1 - nup[i] ** 2) / Ep[i] + (1 - nuw ** 2) / Ew)
+        Gs = 1.0 / (2 * (2 - nup[i]) * (1 + nup[i]) / Ep[i] + 2 * (2 - nuw) * (1 + nuw) / Ew)
+        if incont[i, k] == 0:
+            incont[i, k] = 1
+            vn = vr0 * n0 + vr1 * n1 + vr2 * n2
+            vt0, vt1, vt2 = vr0 - vn * n0, vr1 - vn * n1, vr2 - vn * n2
+            c = nlog[i]
+            if c < K:
+                log[i, c, 0] = t
+                log[i, c, 1] = k
+                log[i, c, 2] = -vn
+                log[i, c, 3] = math.sqrt(vt0 * vt0 + vt1 * vt1 + vt2 * vt2)
+                log[i, c, 4] = 0.0
+            nlog[i] = c + 1
+        f0, f1, f2, t0, t1, t2, fn = hertz_mindlin(
+            delta, n0, n1, n2, vr0, vr1, vr2, w[i, 0] - ow0, w[i, 1] - ow1, w[i, 2] - ow2,
+            R, m, Es, Gs, wm[k, 2], wm[k, 3], wm[k, 4], clamp, h, spr[i, k])
+        c = nlog[i] - 1
+        if c < K and fn > log[i, c, 4]:
+            log[i, c, 4] = fn
+        if fn > peakF[i]:
+            peakF[i] = fn
+        F0 += f0
+        F1 += f1
+        F2 += f2
+        T0 += t0
+        T1 += t1
+        T2 += t2
+    return F0, F1, F2, T0, T1, T2, False
+
+
+@_jit
+def _flow_step(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, d, rho_p,
+               midpoint):
+    """Exponential (OpenFOAM 'analytical') or exponential-midpoint flow step of particle i."""
+    r = flow_rates(kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, x[i, 0], x[i, 1],
+                   x[i, 2], v[i, 0], v[i, 1], v[i, 2], w[i, 0], w[i, 1], w[i, 2], d, rho_p)
+    if not r[0]:
+        return False, 0.0
+    if midpoint:
+        hh = 0.5 * h
+        p1, p2, e = _phi(r[4] * hh)
+        xm0 = x[i, 0] + hh * (v[i, 0] * p1 + r[1] * hh * p2)
+        xm1 = x[i, 1] + hh * (v[i, 1] * p1 + r[2] * hh * p2)
+        xm2 = x[i, 2] + hh * (v[i, 2] * p1 + r[3] * hh * p2)
+        vm0 = v[i, 0] * e + r[1] * hh * p1
+        vm1 = v[i, 1] * e + r[2] * hh * p1
+        vm2 = v[i, 2] * e + r[3] * hh * p1
+        p1, p2, e = _phi(r[8] * hh)
+        wm0 = w[i, 0] * e + r[5] * hh * p1
+        wm1 = w[i, 1] * e + r[6] * hh * p1
+        wm2 = w[i, 2] * e + r[7] * hh * p1
+        rm = flow_rates(kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, xm0, xm1, xm2,
+                        vm0, vm1, vm2, wm0, wm1, wm2, d, rho_p)
+        if rm[0]:
+            r = rm
+    a0, a1, a2, B, aw0, aw1, aw2, Bw, Re = r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], r[9]
+    p1, p2, e = _phi(B * h)
+    x[i, 0] += h * (v[i, 0] * p1 + a0 * h * p2)
+    x[i, 1] += h * (v[i, 1] * p1 + a1 * h * p2)
+    x[i, 2] += h * (v[i, 2] * p1 + a2 * h * p2)
+    v[i, 0] = v[i, 0] * e + a0 * h * p1
+    v[i, 1] = v[i, 1] * e + a1 * h * p1
+    v[i, 2] = v[i, 2] * e + a2 * h * p1
+    p1, p2, e = _phi(Bw * h)
+    w[i, 0] = w[i, 0] * e + aw0 * h * p1
+    w[i, 1] = w[i, 1] * e + aw1 * h * p1
+    w[i, 2] = w[i, 2] * e + aw2 * h * p1
+    return True, Re
+
+
+@_jit
+def _substeps(i, ns, h, t, x, v, w, d, rho_p, Ep, nup, m, me, I, kind, fp, grid, law, dp, flags,
+              cvm, g, Om, rho_f, mu, midpoint, wt, wp, wm, tris, clamp, spr, incont, Fc, Tc,
+              log, nlog, peakF, exit_id, exit_t, re_max):
+    """``ns`` velocity-Verlet sub-steps of length h with wall contacts; True if the particle left."""
+    for s in range(ns):
+        ts = t + s * h
+        # half kick with the contact force of the last evaluation
+        v[i, 0] += 0.5 * h * Fc[i, 0] / me
+        v[i, 1] += 0.5 * h * Fc[i, 1] / me
+        v[i, 2] += 0.5 * h * Fc[i, 2] / me
+        w[i, 0] += 0.5 * h * Tc[i, 0] / I
+        w[i, 1] += 0.5 * h * Tc[i, 1] / I
+        w[i, 2] += 0.5 * h * Tc[i, 2] / I
+        ok, Re = _flow_step(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om,
+                            rho_f, mu, d[i], rho_p[i], midpoint)
+        if not ok:
+            exit_id[i] = EXIT_FIELD
+            exit_t[i] = ts + h
+            return True
+        if Re > re_max[i]:
+            re_max[i] = Re
+        f0, f1, f2, t0_, t1_, t2_, ex = _wall_contacts(
+            i, x, v, w, d[i], m, Ep, nup, wt, wp, wm, tris, spr, incont, clamp, h, ts + h, log,
+            nlog, peakF, exit_id)
+        if ex:
+            exit_t[i] = ts + h
+            return True
+        Fc[i, 0], Fc[i, 1], Fc[i, 2] = f0, f1, f2
+        Tc[i, 0], Tc[i, 1], Tc[i, 2] = t0_, t1_, t2_
+        v[i, 0] += 0.5 * h * f0 / me
+        v[i, 1] += 0.5 * h * f1 / me
+        v[i, 2] += 0.5 * h * f2 / me
+        w[i, 0] += 0.5 * h * t0_ / I
+        w[i, 1] += 0.5 * h * t1_ / I
+        w[i, 2] += 0.5 * h * t2_ / I
+    return False
+
+
+@numba.njit(cache=True, parallel=True)
+def track_independent(x, v, w, d, rho_p, Ep, nup, active,
+                      kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
+                      wt, wp, wm, tris, clamp, dt, nsteps, nsub, reach_factor, t0,
+                      record_every, rec_x, rec_v, spr, incont, Fc, Tc,
+                      log, nlog, peakF, exit_id, exit_t, re_max, nsubsteps):
+    """Advance every active particle ``nsteps`` flow steps of ``dt`` (each particle alone: walls
+    only, no particle pairs). Sub-steps ``dt/nsub[i]`` when within reach of a wall."""
+    n = x.shape[0]
+    nw = wt.shape[0]
+    nsolid = 0
+    for k in range(nw):
+        if wt[k] != W_OUTLET:
+            nsolid += 1
+    for i in numba.prange(n):
+        if not active[i]:
+            continue
+        R = 0.5 * d[i]
+        m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
+        cv = cvm if (flags & 2) else 0.0
+        me = m + cv * rho_f * math.pi * d[i] ** 3 / 6.0
+        I = 0.1 * m * d[i] * d[i]
+        for step in range(nsteps):
+            t = t0 + step * dt
+            # within reach of a (non-outlet) wall at the start (gap < path bound over the step)?
+            near = False
+            gone = False
+            if nsolid > 0:
+                sp = math.sqrt(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2)
+                reach = reach_factor * sp * dt + 1e-3 * R
+                for k in range(nw):
+                    if wt[k] != W_OUTLET:
+                        if wall_gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)[0] < reach:
+                            near = True
+                            break
+            if not near:
+                # one flow step; redone with sub-steps if it ends in contact
+                xs0, xs1, xs2 = x[i, 0], x[i, 1], x[i, 2]
+                vs0, vs1, vs2 = v[i, 0], v[i, 1], v[i, 2]
+                ws0, ws1, ws2 = w[i, 0], w[i, 1], w[i, 2]
+                ok, Re = _flow_step(i, x, v, w, dt, kind, fp, grid, law, dp, flags, cvm, g, Om,
+                                    rho_f, mu, d[i], rho_p[i], midpoint)
+                ex = -1
+                if ok:
+                    for k in range(nw):
+                        gk = wall_gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)[0]
+                        if wt[k] == W_OUTLET:
+                            if gk + R < 0.0 and ex < 0:
+                                ex = k
+                        elif gk < 0.0:
+                            near = True
+                if near:
+                    x[i, 0], x[i, 1], x[i, 2] = xs0, xs1, xs2
+                    v[i, 0], v[i, 1], v[i, 2] = vs0, vs1, vs2
+                    w[i, 0], w[i, 1], w[i, 2] = ws0, ws1, ws2
+                else:
+                    nsubsteps[i] += 1
+                    if not ok:
+                        exit_id[i] = EXIT_FIELD
+                        exit_t[i] = t + dt
+                        gone = True
+                    elif ex >= 0:
+                        exit_id[i] = ex
+                        exit_t[i] = t + dt
+                        gone = True
+                    elif Re > re_max[i]:
+                        re_max[i] = Re
+            if near:
+                ns = nsub[i]
+                gone = _substeps(i, ns, dt / ns, t, x, v, w, d, rho_p, Ep, nup, m, me, I,
+                                 kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
+                                 wt, wp, wm, tris, clamp, spr, incont, Fc, Tc, log, nlog, peakF,
+                                 exit_id, exit_t, re_max)
+                nsubsteps[i] += ns
+            if gone:
+                active[i] = False
+                break
+            if record_every > 0 and (step + 1) % record_every == 0:
+                r = (step + 1) // record_every
+                for c in range(3):
+                    rec_x[r, i, c] = x[i, c]
+                    rec_v[r, i, c] = v[i, c]

@@ -1,0 +1,315 @@
+r"""One-way Lagrangian tracking with Hertz–Mindlin wall contacts: build once, run, summarise.
+
+>>> import numpy as np
+>>> from fullmodels.dem import tracking, fields
+>>> p = tracking.Particles.create(np.zeros((1, 3)), diameter=1e-4, density=2500.0)
+>>> res = tracking.track(fields.Uniform(), tracking.WATER, p, drag="stokes", dt=1e-3, t_end=0.05)
+>>> v_t = (2500 - 998.2) * 9.81 * 1e-4**2 / (18 * 1.002e-3)       # Stokes terminal velocity
+>>> bool(abs(res.velocities[-1, 0, 2] + v_t) < 1e-6 * v_t)
+True
+
+See :mod:`fullmodels.dem.kernels` for the integrator and :mod:`fullmodels.dem.contacts` for the
+contact model, clamping choice and time-step rule.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import contacts as _c
+from . import drag as _drag
+from . import forces as _forces
+
+__all__ = ["Fluid", "WATER", "AIR", "Particles", "TrackResult", "track"]
+
+EXIT_NONE, EXIT_FIELD = -1, -2
+
+
+@dataclass(frozen=True)
+class Fluid:
+    """Fluid density rho [kg/m3] and dynamic viscosity mu [Pa s]."""
+
+    rho: float
+    mu: float
+
+    def __post_init__(self):
+        if not (self.rho >= 0 and self.mu > 0):
+            raise ValueError(f"fluid needs rho >= 0 and mu > 0, got rho={self.rho}, mu={self.mu}")
+
+
+WATER = Fluid(998.2, 1.002e-3)   # 20 C (the notes' terminal-velocity table)
+AIR = Fluid(1.204, 1.81e-5)
+
+
+@dataclass
+class Particles:
+    """Particle state: positions x (n, 3), velocities v (n, 3), spins omega (n, 3), diameters d (n,),
+    densities rho (n,), elastic E (n,) and nu (n,)."""
+
+    x: np.ndarray
+    v: np.ndarray
+    omega: np.ndarray
+    d: np.ndarray
+    rho: np.ndarray
+    E: np.ndarray
+    nu: np.ndarray
+
+    @classmethod
+    def create(cls, x, diameter, density, velocity=None, omega=None,
+               material=_c.MATERIALS["rubber-seed001"]):
+        x = np.array(np.atleast_2d(x), float)
+        n = len(x)
+        if x.shape != (n, 3):
+            raise ValueError(f"particle positions must have shape (n, 3), got {x.shape}")
+        v = np.zeros((n, 3)) if velocity is None else np.array(np.broadcast_to(velocity, (n, 3)),
+                                                                 float)
+        om = np.zeros((n, 3)) if omega is None else np.array(np.broadcast_to(omega, (n, 3)), float)
+        d = np.array(np.broadcast_to(diameter, (n,)), float)
+        rho = np.array(np.broadcast_to(density, (n,)), float)
+        if np.any(~(d > 0)) or np.any(~(rho > 0)):
+            raise ValueError(f"particle diameters and densities must be > 0 (got d in "
+                             f"[{d.min():g}, {d.max():g}], rho in [{rho.min():g}, {rho.max():g}])")
+        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(v))):
+            raise ValueError("particle positions/velocities must be finite")
+        return cls(x, v, om, d, rho, np.full(n, material.E), np.full(n, material.nu))
+
+    @property
+    def n(self):
+        return len(self.x)
+
+    def concat(self, other):
+        return Particles(*[np.concatenate([getattr(self, k), getattr(other, k)])
+                           for k in ("x", "v", "omega", "d", "rho", "E", "nu")])
+
+
+@dataclass
+class TrackResult:
+    """Trajectories and per-particle records of one run (arrays over particles, time first)."""
+
+    times: np.ndarray            # (nrec,)
+    positions: np.ndarray        # (nrec, n, 3), NaN after exit
+    velocities: np.ndarray       # (nrec, n, 3)
+    final: Particles
+    diameters: np.ndarray
+    exit_index: np.ndarray       # (n,) wall index of the outlet, -1 none, -2 left the field
+    exit_time: np.ndarray        # (n,) NaN if still inside
+    surface_names: list
+    impacts: np.ndarray          # (n, K, 5): t, wall, v_n, v_t, peak |F_n|
+    n_impacts: np.ndarray        # (n,)
+    peak_force: np.ndarray       # (n,)
+    re_max: np.ndarray           # (n,)
+    substeps: np.ndarray         # (n,) sub-steps taken
+    t_end: float
+    info: dict = field(default_factory=dict)
+
+    @property
+    def n(self):
+        return len(self.diameters)
+
+    def exit_surface(self, i):
+        k = int(self.exit_index[i])
+        if k == EXIT_NONE:
+            return None
+        if k == EXIT_FIELD:
+            return "left-field"
+        return self.surface_names[k]
+
+    def residence_time(self):
+        return np.where(np.isnan(self.exit_time), self.t_end, self.exit_time)
+
+    def particle_summary(self):
+        """One dict per particle: residence time, exit surface, impacts (with normal and tangential
+        impact speeds and the peak normal force of each), peak contact force, max Re."""
+        out = []
+        rt = self.residence_time()
+        K = self.impacts.shape[1]
+        for i in range(self.n):
+            ni = int(self.n_impacts[i])
+            imp = [{"t": float(r[0]), "wall": self.surface_names[int(r[1])],
+                    "v_n": float(r[2]), "v_t": float(r[3]), "peak_force": float(r[4])}
+                   for r in self.impacts[i, :min(ni, K)]]
+            out.append({"particle": i, "diameter": float(self.diameters[i]),
+                        "residence_time": float(rt[i]), "exit": self.exit_surface(i),
+                        "n_impacts": ni, "impacts_logged": len(imp), "impacts": imp,
+                        "peak_contact_force": float(self.peak_force[i]),
+                        "re_max": float(self.re_max[i])})
+        return out
+
+    def ensemble(self):
+        """Ensemble statistics over all particles (and per exit surface)."""
+        rt = self.residence_time()
+        exits = {}
+        for i in range(self.n):
+            exits[self.exit_surface(i) or "inside"] = exits.get(self.exit_surface(i) or "inside",
+                                                                0) + 1
+        K = self.impacts.shape[1]
+        logged = np.concatenate([self.impacts[i, :min(int(self.n_impacts[i]), K)]
+                                 for i in range(self.n)] or [np.zeros((0, 5))])
+        last = self.positions[-1]
+        inside = np.all(np.isfinite(last), axis=1)
+        vf = self.final.v[inside]
+        stats = {
+            "n_particles": int(self.n), "t_end": float(self.t_end),
+            "exits": exits,
+            "residence_time": {"mean": float(rt.mean()), "min": float(rt.min()),
+                               "max": float(rt.max()), "median": float(np.median(rt))},
+            "impacts": {"total": int(self.n_impacts.sum()),
+                        "per_particle_mean": float(self.n_impacts.mean()),
+                        "v_n_mean": float(logged[:, 2].mean()) if len(logged) else None,
+                        "v_t_mean": float(logged[:, 3].mean()) if len(logged) else None,
+                        "peak_force_max": float(self.peak_force.max()) if self.n else 0.0},
+            "re_max": float(self.re_max.max()) if self.n else 0.0,
+            "final_mean_position": (self.final.x[inside].mean(0).tolist() if inside.any()
+                                    else None),
+            "final_mean_velocity": vf.mean(0).tolist() if len(vf) else None,
+            "substeps_per_particle_mean": float(self.substeps.mean()) if self.n else 0.0,
+        }
+        stats.update({k: v for k, v in self.info.items() if k in ("drag", "re_out_of_range")})
+        return stats
+
+
+def _wall_arrays(walls, particles, restitution_mode):
+    wt, wp, wm, tris, names = [], [], [], [], []
+    ntri = 0
+    for wall in walls:
+        names.append(wall.name)
+        wt.append(wall.wtype)
+        if wall.wtype == 2:
+            prm = wall.params(ntri)
+            tris.append(wall.triangles)
+            ntri += len(wall.triangles)
+        else:
+            prm = wall.params()
+        row = np.zeros(16)
+        row[:len(prm)] = prm
+        wp.append(row)
+        cc = wall.contact
+        if cc is None:
+            wm.append([1.0, 0.0, 0.0, 0.0, 0.0])
+            continue
+        if restitution_mode == "input":
+            beta = _c.beta_from_restitution(cc.restitution)
+        elif restitution_mode == "effective":
+            beta = _c.beta_for_clamped(cc.restitution)
+        else:
+            raise ValueError(f"restitution_mode must be 'input' or 'effective', got "
+                             f"{restitution_mode!r}")
+        wm.append([cc.material.E, cc.material.nu, beta, cc.friction, cc.rolling_friction])
+    wt = np.array(wt, np.int64)
+    wp = np.array(wp, float).reshape(len(walls), 16)
+    wm = np.array(wm, float).reshape(len(walls), 5)
+    tris = np.concatenate(tris) if tris else np.zeros((0, 3, 3))
+    return wt, wp, wm, np.ascontiguousarray(tris), names
+
+
+def contact_time_step(particles, fraction):
+    """Per-particle contact step fraction * Rayleigh time step (particle material, its density)."""
+    G = particles.E / (2 * (1 + particles.nu))
+    R = 0.5 * particles.d
+    return fraction * np.pi * R * np.sqrt(particles.rho / G) / (0.1631 * particles.nu + 0.8766)
+
+
+def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, sphericity=1.0,
+          forces=_forces.DEFAULT_FORCES, gravity=(0.0, 0.0, -9.81), frame_omega=(0.0, 0.0, 0.0),
+          cvm=0.5, walls=(), record_every=1, scheme="analytic", contact_fraction=0.18,
+          clamp_normal=True, restitution_mode="input", reach_factor=2.0, max_impacts=32,
+          max_substeps=200000, threads=None, check_re_range=False):
+    """Track ``particles`` through field ``fld`` for ``t_end`` seconds with flow step ``dt``.
+
+    ``drag``: a registered law (:mod:`fullmodels.dem.drag`); ``forces``: names from
+    :data:`fullmodels.dem.forces.FORCES`; ``frame_omega``: angular velocity of the frame in which
+    the field is given (rotor passages); ``walls``: :class:`~fullmodels.dem.contacts.Plane`,
+    ``Cylinder``, ``TriangleSurface`` or ``Outlet``. Contacts are sub-stepped at
+    ``contact_fraction`` times the Rayleigh step. ``scheme``: ``"analytic"`` (exponential, first
+    order, OpenFOAM) or ``"midpoint"`` (exponential midpoint, second order). The particles object is
+    not modified. Returns a :class:`TrackResult`.
+    """
+    from . import kernels as K
+    import numba
+
+    law = _drag.get_drag_law(drag)
+    dp = law.params(voidage, sphericity)
+    flags = _forces.force_flags(forces)
+    Om = _forces.rotating_frame(frame_omega)
+    g = np.asarray(gravity, float)
+    if g.shape != (3,):
+        raise ValueError(f"gravity must be a 3-vector, got {gravity!r}")
+    if not (dt > 0 and t_end > 0 and math.isfinite(dt) and math.isfinite(t_end)):
+        raise ValueError(f"dt and t_end must be > 0, got dt={dt}, t_end={t_end}")
+    nsteps = int(round(t_end / dt))
+    if nsteps < 1 or abs(nsteps * dt - t_end) > 1e-9 * t_end:
+        raise ValueError(f"t_end = {t_end} must be a whole number of steps dt = {dt}")
+    record_every = int(record_every)
+    if record_every < 1:
+        raise ValueError(f"record_every must be >= 1, got {record_every}")
+    if scheme not in ("analytic", "midpoint"):
+        raise ValueError(f"scheme must be 'analytic' or 'midpoint', got {scheme!r}")
+    if not (0 < contact_fraction <= 1):
+        raise ValueError(f"contact_fraction must be in (0, 1], got {contact_fraction}")
+    if not (0 <= cvm <= 1):
+        raise ValueError(f"virtual-mass coefficient must be in [0, 1], got {cvm}")
+    walls = tuple(walls)
+    wt, wp, wm, tris, names = _wall_arrays(walls, particles, restitution_mode)
+    n = particles.n
+    if len(walls) and np.any(wt != K.W_OUTLET):
+        dtc = contact_time_step(particles, contact_fraction)
+        nsub = np.maximum(1, np.ceil(dt / dtc - 1e-9)).astype(np.int64)
+        if nsub.max() > max_substeps:
+            raise ValueError(f"dt = {dt:g} s needs {nsub.max()} contact sub-steps (contact step "
+                             f"{dtc.min():g} s = {contact_fraction} x Rayleigh); reduce dt or raise "
+                             f"max_substeps ({max_substeps})")
+    else:
+        dtc = np.full(n, np.inf)
+        nsub = np.ones(n, np.int64)
+    kind = fld.kind
+    fp = np.zeros(16)
+    pp = fld.params()
+    fp[:len(pp)] = pp
+    grid = fld.values if kind == 5 else np.zeros((2, 2, 2, 3))
+    x = particles.x.copy()
+    v = particles.v.copy()
+    w = particles.omega.copy()
+    nrec = nsteps // record_every + 1
+    rec_x = np.full((nrec, n, 3), np.nan)
+    rec_v = np.full((nrec, n, 3), np.nan)
+    rec_x[0] = x
+    rec_v[0] = v
+    nw = len(walls)
+    spr = np.zeros((n, nw, 3))
+    incont = np.zeros((n, nw), np.int64)
+    Fc = np.zeros((n, 3))
+    Tc = np.zeros((n, 3))
+    log = np.zeros((n, max_impacts, 5))
+    nlog = np.zeros(n, np.int64)
+    peakF = np.zeros(n)
+    exit_id = np.full(n, EXIT_NONE, np.int64)
+    exit_t = np.full(n, np.nan)
+    re_max = np.zeros(n)
+    nss = np.zeros(n, np.int64)
+    active = np.ones(n, np.bool_)
+    # a particle starting outside the field or the outlets is flagged right away
+    old = numba.get_num_threads()
+    if threads is not None:
+        numba.set_num_threads(int(threads))
+    try:
+        K.track_independent(x, v, w, particles.d, particles.rho, particles.E, particles.nu, active,
+                            kind, fp, grid, law.law_id, dp, flags, float(cvm), g, Om,
+                            float(fluid.rho), float(fluid.mu), scheme == "midpoint",
+                            wt, wp, wm, tris, bool(clamp_normal), float(dt), nsteps, nsub,
+                            float(reach_factor), 0.0, record_every, rec_x, rec_v, spr, incont, Fc,
+                            Tc, log, nlog, peakF, exit_id, exit_t, re_max, nss)
+    finally:
+        numba.set_num_threads(old)
+    final = Particles(x, v, w, particles.d.copy(), particles.rho.copy(), particles.E.copy(),
+                      particles.nu.copy())
+    times = np.arange(nrec) * dt * record_every
+    info = {"drag": law.name, "scheme": scheme, "dt": dt, "contact_dt_min": float(dtc.min()),
+            "nsub_max": int(nsub.max()), "clamp_normal": bool(clamp_normal),
+            "re_out_of_range": int(np.sum(re_max > law.re_max))}
+    if check_re_range and info["re_out_of_range"]:
+        raise ValueError(f"{info['re_out_of_range']} particles reached Re up to {re_max.max():g}, "
+                         f"outside drag law {law.name!r} (Re <= {law.re_max:g})")
+    return TrackResult(times, rec_x, rec_v, final, particles.d.copy(), exit_id, exit_t, names,
+                       log, nlog, peakF, re_max, nss, float(nsteps * dt), info)
