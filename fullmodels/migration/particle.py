@@ -127,25 +127,31 @@ class ElasticParticle:
         return (axes[0] - axes[2]) / (axes[0] + axes[2]), major, axes
 
     # --- stiffness ------------------------------------------------------------------------
-    def spectral_radius(self, x, flow, iterations=25, rng=None):
-        """Largest |eigenvalue| of ∂rhs/∂x by power iteration (finite-difference J·v)."""
+    def spectral_radius(self, x, flow, iterations=25, rng=None, v0=None, return_vector=False):
+        """Largest |eigenvalue| of ∂rhs/∂x by power iteration (finite-difference J·v), optionally
+        warm-started from a previous eigenvector estimate ``v0``."""
         rng = np.random.default_rng(12345) if rng is None else rng
         f0 = self.rhs(x, flow)
         v = rng.normal(size=x.shape)
         v /= np.linalg.norm(v)
+        if v0 is not None:
+            # keep a large random part: a warm start alone stays locked on the old dominant mode
+            # when another one overtakes it as the mesh tank-treads
+            v = v0 / np.linalg.norm(v0) + 0.5 * v
+            v /= np.linalg.norm(v)
         eps = 1e-7 * self.radius
         lam = 0.0
-        for _ in range(iterations):
+        for it in range(iterations):
             w = (self.rhs(x + eps * v, flow) - f0) / eps
             lam_new = np.linalg.norm(w)
             if lam_new == 0:
                 break
             v = w / lam_new
-            if abs(lam_new - lam) < 1e-3 * lam_new:
+            if it >= 6 and abs(lam_new - lam) < 1e-3 * lam_new:
                 lam = lam_new
                 break
             lam = lam_new
-        return lam
+        return (lam, v) if return_vector else lam
 
 
 def _rkc_coefficients(s, eps=RKC_DAMPING):
@@ -214,7 +220,7 @@ class Run:
     wall_time_s: float = 0.0
 
 
-def simulate(particle, flow, x0, t_end, dt, record_every=1, rho_every=50, comoving=True):
+def simulate(particle, flow, x0, t_end, dt, record_every=1, rho_every=10, comoving=True):
     """Integrate the node positions from ``x0`` (N, 3) for ``t_end`` with RKC2 steps of ``dt``.
 
     With ``comoving`` the axial (x) coordinate is re-centred after each step (a frame moving with
@@ -243,12 +249,25 @@ def simulate(particle, flow, x0, t_end, dt, record_every=1, rho_every=50, comovi
 
     record(0.0)
     s = None
+    vec = None
     for k in range(n_steps):
         if k % rho_every == 0:
-            rho = particle.spectral_radius(x, flow)
+            # the spectral radius changes as the mesh deforms and tank-treads (x2 over a run)
+            rho, vec = particle.spectral_radius(x, flow, v0=vec, return_vector=True)
             rhos.append(rho)
             s = stages_for(dt * rho)
-        x = rkc_step(F, x, dt, s)
+        for attempt in range(4):
+            try:
+                x_new = rkc_step(F, x, dt, s)
+                break
+            except RuntimeError:
+                # an inverted tetrahedron: rho grew within the interval; re-estimate, add stages
+                rho, vec = particle.spectral_radius(x, flow, v0=vec, return_vector=True)
+                rhos.append(rho)
+                s = max(int(math.ceil(1.5 * s)), stages_for(dt * rho))
+        else:
+            raise RuntimeError(f"RKC step failed 4 times at t = {k * dt:.4g} (last s = {s})")
+        x = x_new
         stages.append(s)
         if comoving:
             cx = particle.centroid(x)[0]

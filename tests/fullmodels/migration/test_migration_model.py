@@ -1,0 +1,130 @@
+"""Checks of the elastic-particle migration model (issue 4; seed 003; SPEC §3).
+
+Every check states its reference and tolerance. The particle is a Kelvin-Voigt neo-Hookean solid
+whose interior viscosity equals the fluid's (see fullmodels/migration/particle.py)."""
+import math
+
+import numpy as np
+import pytest
+
+from fullmodels.migration import migration as mig
+from fullmodels.migration.particle import ElasticParticle, SimpleShear, rkc_step, simulate, stages_for
+
+
+def _rkc_solve(lam, dt):
+    # y' = -lam (y - cos t) - sin t, y(0) = 1 has the exact solution y = cos t for every lam;
+    # integrated as the autonomous system (y, t)
+    s = stages_for(dt * lam)
+    y = np.array([1.0, 0.0])
+    for _ in range(int(round(1.0 / dt))):
+        y = rkc_step(lambda v: np.array([-lam * (v[0] - math.cos(v[1])) - math.sin(v[1]), 1.0]),
+                     y, dt, s)
+    return abs(y[0] - math.cos(1.0)), s
+
+
+def test_rkc_stable_on_stiff_and_second_order():
+    """RKC2 (Sommeijer et al. 1997): stable for dt*lam up to beta(s) ~ 0.65 s^2, second order."""
+    err, s = _rkc_solve(5000.0, 0.05)            # dt*lam = 250: explicit Euler would need dt < 4e-4
+    assert s < 25 and err < 1e-4
+    e1, _ = _rkc_solve(1.0, 0.1)
+    e2, _ = _rkc_solve(1.0, 0.05)
+    assert 3.0 < e1 / e2 < 5.0                   # order 2: ratio 4
+
+
+@pytest.mark.parametrize("ca", [0.01, 0.05])
+def test_taylor_deformation_in_simple_shear(ca):
+    """Small-deformation theory for an elastic sphere in simple shear: D = (5/4) µγ̇/G
+    (SPEC §3; Gao & Hu 2009, J. Fluid Mech. 630, eq. 4.2; Roscoe 1967). Tolerance 5% (issue 4)."""
+    p = ElasticParticle(0.5, ca, n_shells=5)
+    run = simulate(p, SimpleShear(1.0), p.x_ref, 2.0, 0.05, record_every=5)
+    D = run.deformation[-4:].mean()
+    assert abs(run.deformation[-1] - run.deformation[-4]) < 0.01 * D    # steady
+    assert D / (1.25 * ca) == pytest.approx(1.0, abs=0.05)
+    # orientation: 45 deg to the flow at small Ca (extensional axis), turning towards the flow
+    ang = math.degrees(math.atan2(run.major[-1][1], run.major[-1][0]))
+    assert 38.0 < ang < 46.0
+
+
+POINTS = [(0.2, 0.1), (0.1, 0.05), (0.3, 0.15), (0.05, 0.25), (0.2, 0.2)]
+
+
+@pytest.fixture(scope="module")
+def base_points():
+    return {pt: mig.quasi_steady_velocity(0.3, 0.1, *pt, resolution="coarse") for pt in POINTS}
+
+
+def test_migration_points_towards_the_centreline(base_points):
+    """Newtonian, inertialess: the only attractor is the centreline (seed 003 §4.1, Fig. 3)."""
+    for (y, z), r in base_points.items():
+        v = np.array([r["v_y"], r["v_z"]])
+        radial = v @ np.array([y, z]) / math.hypot(y, z)
+        assert radial < 0, (y, z, v)
+        assert abs(radial) > 3 * r["v_error"], (y, z, r)   # resolved above the error estimate
+    # diagonal symmetry y <-> z of the square duct
+    r = base_points[(0.2, 0.2)]
+    assert r["v_y"] == pytest.approx(r["v_z"], rel=0.03)
+
+
+def test_reversibility_odd_part_is_small(base_points):
+    """Stokes reversibility: the true migration is even in Q; the odd part of the +Q/-Q runs is
+    discretisation drift and must be small next to the signal at Ca = 0.1 (here < 5%)."""
+    for r in base_points.values():
+        assert math.hypot(*r["v_odd"]) < 0.05 * math.hypot(r["v_y"], r["v_z"])
+
+
+def test_faster_at_larger_beta_and_ca(base_points):
+    """Seed 003 §4.1: migration is faster for larger beta and larger Ca_e."""
+    ref = base_points[(0.2, 0.1)]
+    small_beta = mig.quasi_steady_velocity(0.15, 0.1, 0.2, 0.1, resolution="coarse")
+    small_ca = mig.quasi_steady_velocity(0.3, 0.02, 0.2, 0.1, resolution="coarse")
+    speed = lambda r: math.hypot(r["v_y"], r["v_z"])  # noqa: E731
+    assert speed(small_beta) < 0.5 * speed(ref)
+    assert speed(small_ca) < 0.5 * speed(ref)
+    assert small_ca["deformation"] < ref["deformation"]
+
+
+def test_run_point_contract():
+    r = mig.run_point({"beta": 0.2, "ca": 0.05, "y": 0.1, "z": 0.15, "resolution": "coarse",
+                       "t_transient": 0.6, "t_window": 0.4})
+    for k in ("beta", "ca", "y", "z", "v_y", "v_z", "v_error", "deformation", "wall_time_s"):
+        assert k in r and r[k] is not None
+    assert r["v_error"] >= 0 and 0 < r["deformation"] < 0.5
+    with pytest.raises(ValueError, match="beta, ca, y, z"):
+        mig.run_point({"beta": 0.2})
+
+
+@pytest.mark.parametrize("kw,msg", [
+    (dict(beta=0.0, ca=0.1, y=0.1, z=0.1), "beta"),
+    (dict(beta=1.0, ca=0.1, y=0.1, z=0.1), "beta"),
+    (dict(beta=0.3, ca=0.0, y=0.1, z=0.1), "ca"),
+    (dict(beta=0.3, ca=0.1, y=0.35, z=0.1), "available region"),
+    (dict(beta=0.3, ca=0.1, y=0.1, z=-0.4), "available region"),
+])
+def test_bad_input_raises_value_error(kw, msg):
+    with pytest.raises(ValueError, match=msg):
+        mig.quasi_steady_velocity(**kw)
+
+
+@pytest.mark.validation
+def test_rigid_limit_and_ca_exponent():
+    """Rigid limit: a rigid sphere does not migrate in Stokes flow (seed 003 §4.1; reversibility):
+    |v(Ca_e = 1e-4)| < 2% |v(Ca_e = 0.1)| (issue 4). Also reports q in v ~ Ca^q (Ca 1e-3..1e-2)."""
+    v = {}
+    for ca in (1e-4, 1e-3, 1e-2, 0.1):
+        r = mig.quasi_steady_velocity(0.3, ca, 0.2, 0.1, resolution="coarse")
+        v[ca] = math.hypot(r["v_y"], r["v_z"])
+    assert v[1e-4] < 0.02 * v[0.1]
+    q = math.log(v[1e-2] / v[1e-3]) / math.log(10.0)
+    print(f"q = {q:.3f}")
+    assert q == pytest.approx(1.0, abs=0.1)   # small-deformation theory: drift ~ deformation ~ Ca
+
+
+@pytest.mark.validation
+def test_particle_mesh_convergence():
+    """Convergence of v at one point under particle-mesh refinement (issue 4): successive
+    differences shrink and the medium mesh is within 5% of the finest."""
+    v = [mig.quasi_steady_velocity(0.3, 0.1, 0.2, 0.1, resolution=res)["v_y"]
+         for res in ("coarse", "medium", "fine", "xfine")]
+    print("v_y by resolution", v)
+    assert abs(v[1] - v[3]) < 0.05 * abs(v[3])
+    assert abs(v[2] - v[3]) < abs(v[0] - v[3])
