@@ -267,7 +267,10 @@ class StokesSolver:
         info = {}
         if self.fully_periodic:
             dens = b.sum(axis=0) / mesh.volume
+            norm0 = np.linalg.norm(b)
             b -= self.node_weights[:, None] * dens[None, :]
+            if np.linalg.norm(b) <= 1e-13 * norm0:   # nothing but round-off left: a uniform force
+                b[:] = 0.0
             info["removed_force_density"] = dens
         nf3 = 3 * self.n_free
         rhs = np.zeros(nf3 + mesh.n_vertices)
