@@ -1,0 +1,198 @@
+"""Hertz–Mindlin contacts vs Hertz theory, restitution maps and rigid-body oblique-impact theory."""
+import math
+
+import numpy as np
+import pytest
+
+from fullmodels.dem import contacts as C
+from fullmodels.dem import fields
+from fullmodels.dem.tracking import Fluid, Particles, track
+
+VACUUM = Fluid(0.0, 1e-20)   # no fluid forces (drag coefficient ~ 1e-20)
+RIGID = C.Material(1e30, 0.2)
+
+
+def test_hertz_formulas_reproduce_chung_ooi_test1():
+    # Chung & Ooi (2011) test 1, two equal spheres, +-10 m/s (relative 20 m/s): notes section 3
+    for mat, ref in [(C.MATERIALS["glass-chung-ooi"], (274.1e-6, 10.70e3, 40.34e-6)),
+                     (C.MATERIALS["limestone-chung-ooi"], (368.3e-6, 7.108e3, 54.20e-6))]:
+        R = 0.01
+        m = mat.rho * 4 / 3 * math.pi * R ** 3
+        Es, _ = C.effective_moduli(mat, mat)
+        got = C.hertz_impact(m / 2, R / 2, Es, 20.0)
+        np.testing.assert_allclose(got, ref, rtol=2e-3)
+
+
+def _impact(mat, wall_mat, d, v, e=1.0, mu=0.0, mu_r=0.0, angle=0.0, fraction=0.05,
+            clamp=True, mode="input", t_end_factor=3.0, record=True):
+    R = d / 2
+    th = math.radians(angle)
+    vn, vt = v * math.cos(th), v * math.sin(th)
+    wall = C.Plane((0, 0, 0), (0, 0, 1), contact=C.WallContact(wall_mat, e, mu, mu_r))
+    p = Particles.create([[0, 0, R + 1e-9]], diameter=d, density=mat.rho, velocity=(vt, 0, -vn),
+                         material=mat)
+    m = mat.rho * math.pi * d ** 3 / 6
+    Es, _ = C.effective_moduli(mat, wall_mat)
+    tc = C.hertz_impact(m, R, Es, vn)[2]
+    dtc = fraction * C.rayleigh_time_step(R, mat)
+    n = int(math.ceil(t_end_factor * tc / dtc))
+    res = track(fields.Uniform(), VACUUM, p, forces=(), walls=[wall], dt=dtc, t_end=n * dtc,
+                contact_fraction=fraction, clamp_normal=clamp, restitution_mode=mode)
+    return res, m, Es, vn, vt, dtc
+
+
+def test_hertz_normal_impact_on_rigid_plane():
+    # glass sphere R = 10 mm at 1 m/s on a rigid plane, elastic (e = 1): peak overlap, peak force
+    # and duration vs Hertz theory (Johnson 1985 section 11.4). Contact step 5 % of Rayleigh
+    # (about 100 sub-steps per contact); tolerances 0.1 % (overlap, force), 1 sub-step (duration).
+    glass = C.MATERIALS["glass-chung-ooi"]
+    res, m, Es, vn, _, dtc = _impact(glass, RIGID, 0.02, 1.0)
+    dmax, fmax, tc = C.hertz_impact(m, 0.01, Es, vn)
+    overlap = 0.01 - res.positions[:, 0, 2]
+    assert overlap.max() == pytest.approx(dmax, rel=1e-3)
+    assert res.peak_force[0] == pytest.approx(fmax, rel=1e-3)
+    assert res.impacts[0, 0, 4] == pytest.approx(fmax, rel=1e-3)
+    assert abs((overlap > 0).sum() * dtc - tc) <= 1.5 * dtc
+    assert res.n_impacts[0] == 1 and res.impacts[0, 0, 2] == pytest.approx(1.0, rel=1e-6)
+    assert res.final.v[0, 2] == pytest.approx(1.0, rel=1e-4)   # elastic: e = 1
+
+
+@pytest.mark.parametrize("e_in, clamp, mode, e_expected, tol", [
+    (0.48, True, "input", 0.534, 3e-3),      # notes: clamped F_n >= 0 gives 0.534 for 0.48
+    (0.9, True, "input", 0.902, 3e-3),
+    (0.3, True, "input", 0.397, 3e-3),
+    (0.48, False, "input", 0.48, 3e-3),      # attraction kept: e recovered (notes: to 4 digits)
+    (0.48, True, "effective", 0.48, 3e-3),   # beta from the inverted clamped map
+])
+def test_restitution_obtained(e_in, clamp, mode, e_expected, tol):
+    # rubber particle (seed 001: G = 21.3 MPa, nu = 0.4, rho = 1400) on steel (G = 79.8 GPa), 2 mm,
+    # 2 m/s, contact step 2 % of Rayleigh; the obtained e is independent of speed (notes)
+    rub, steel = C.MATERIALS["rubber-seed001"], C.MATERIALS["steel-seed001"]
+    res, *_ = _impact(rub, steel, 2e-3, 2.0, e=e_in, fraction=0.02, clamp=clamp, mode=mode)
+    e = res.final.v[0, 2] / 2.0
+    assert e == pytest.approx(e_expected, abs=tol)
+    # same number from the dimensionless ODE used by 'effective'
+    beta = C.beta_for_clamped(e_in) if mode == "effective" else C.beta_from_restitution(e_in)
+    assert C.restitution_obtained(beta, clamp=clamp) == pytest.approx(e, abs=tol)
+
+
+def test_restitution_at_seed001_time_step_is_resolution_limited():
+    # at 18 % of the Rayleigh step (seed 001) a 2 mm rubber contact at 2 m/s gets ~12 sub-steps;
+    # the obtained e stays within 3 % of the resolved value (documented, not a pass/fail physics
+    # reference: the measured gap is reported in docs/dem.md)
+    rub, steel = C.MATERIALS["rubber-seed001"], C.MATERIALS["steel-seed001"]
+    coarse = _impact(rub, steel, 2e-3, 2.0, e=0.48, fraction=0.18)[0].final.v[0, 2] / 2.0
+    assert coarse == pytest.approx(0.534, rel=0.03)
+
+
+@pytest.mark.parametrize("angle", [40.0, 50.0, 60.0, 80.0])
+def test_oblique_impact_gross_sliding_vs_rigid_body_theory(angle):
+    # Kharaz, Gorham & Salman (2001) Al2O3 sphere (R = 2.5 mm) on Al alloy, |v| = 3.9 m/s,
+    # mu = 0.092, e_n = 0.98 (Chung & Ooi 2011 test 4). Gross sliding for tan(theta) >=
+    # 3.5 mu (1 + e_n) (theta >= 32.5 deg): e_t = 1 - mu (1 + e_n)/tan(theta),
+    # omega' R = 2.5 mu (1 + e_n) v_n (rigid-body theory, notes section 3). Tolerance 0.5 %.
+    al2o3, al = C.MATERIALS["alumina-kharaz"], C.MATERIALS["aluminium-alloy-kharaz"]
+    res, m, Es, vn, vt, _ = _impact(al2o3, al, 5e-3, 3.9, e=0.98, mu=0.092, angle=angle,
+                                    fraction=0.05)
+    en = res.final.v[0, 2] / vn
+    assert en == pytest.approx(C.restitution_obtained(C.beta_from_restitution(0.98)), abs=2e-3)
+    et = res.final.v[0, 0] / vt
+    assert et == pytest.approx(1 - 0.092 * (1 + en) / math.tan(math.radians(angle)), rel=5e-3)
+    assert res.final.omega[0, 1] * 2.5e-3 == pytest.approx(2.5 * 0.092 * (1 + en) * vn, rel=5e-3)
+    assert res.impacts[0, 0, 3] == pytest.approx(vt, rel=1e-6)   # logged tangential speed
+
+
+@pytest.mark.parametrize("angle", [5.0, 10.0, 20.0])
+def test_oblique_impact_sticking_below_threshold(angle):
+    # below the threshold the sliding formula would under-predict e_t (it even goes negative at
+    # 5 and 15 deg); the contact sticks: e_t stays above it and near the rigid-body 5/7 (Mindlin
+    # compliance moves it, Chung & Ooi 2011 Fig. 8), and the spin stays below 2.5 mu (1 + e_n) v_n
+    al2o3, al = C.MATERIALS["alumina-kharaz"], C.MATERIALS["aluminium-alloy-kharaz"]
+    res, m, Es, vn, vt, _ = _impact(al2o3, al, 5e-3, 3.9, e=0.98, mu=0.092, angle=angle)
+    en = res.final.v[0, 2] / vn
+    et = res.final.v[0, 0] / vt
+    assert et > 1 - 0.092 * (1 + en) / math.tan(math.radians(angle)) + 0.05
+    assert 0.4 < et < 1.0
+    assert res.final.omega[0, 1] * 2.5e-3 < 2.5 * 0.092 * (1 + en) * vn * 0.97
+
+
+def test_rolling_friction_stops_a_rolling_sphere():
+    # a sphere rolling on a plane under gravity with CDT rolling friction mu_r decelerates at
+    # a = (5/7) mu_r g (rolling without slip: M_r = mu_r R m g, I = 2/5 m R^2), until it stops
+    steel = C.MATERIALS["steel-seed001"]
+    glass = C.MATERIALS["glass-chung-ooi"]
+    d, v0, mu_r = 2e-3, 0.05, 0.05
+    R = d / 2
+    m = glass.rho * math.pi * d ** 3 / 6
+    Es, _ = C.effective_moduli(glass, steel)
+    delta0 = (m * 9.81 * 3 / (4 * Es * math.sqrt(R))) ** (2 / 3)   # static Hertz overlap
+    wall = C.Plane((0, 0, 0), (0, 0, 1), contact=C.WallContact(steel, 0.3, 0.5, mu_r))
+    p = Particles.create([[0, 0, R - delta0]], diameter=d, density=glass.rho,
+                         velocity=(v0, 0, 0), omega=(0, v0 / R, 0), material=glass)
+    T = 0.05
+    res = track(fields.Uniform(), VACUUM, p, forces=("gravity",), walls=[wall], dt=1e-4,
+                t_end=T, record_every=100)
+    a = 5 / 7 * mu_r * 9.81
+    assert res.final.v[0, 0] == pytest.approx(v0 - a * T, rel=0.02)
+    assert res.final.omega[0, 1] * R == pytest.approx(res.final.v[0, 0], rel=0.02)  # no slip
+
+
+def test_stl_surface_equals_plane_and_roundtrip(tmp_path):
+    # a plate of two triangles (binary and ASCII STL) gives the same impact as the Plane
+    T = np.array([[[-1, -1, 0], [1, -1, 0], [1, 1, 0]], [[-1, -1, 0], [1, 1, 0], [-1, 1, 0]]],
+                 float) * 0.05
+    C.write_stl_ascii(tmp_path / "a.stl", T)
+    C.write_stl_binary(tmp_path / "b.stl", T)
+    np.testing.assert_allclose(C.read_stl(tmp_path / "a.stl"), T, atol=1e-12)
+    np.testing.assert_allclose(C.read_stl(tmp_path / "b.stl"), T, atol=1e-7)
+    rub, steel = C.MATERIALS["rubber-seed001"], C.MATERIALS["steel-seed001"]
+    cc = C.WallContact(steel, 0.48, 0.16, 0.0)
+    out = []
+    for wall in (C.Plane((0, 0, 0), (0, 0, 1), contact=cc),
+                 C.TriangleSurface.from_stl(tmp_path / "b.stl", contact=cc)):
+        p = Particles.create([[0.001, 0.002, 0.003]], diameter=2e-3, density=1400,
+                             velocity=(0.3, 0, -1.0), material=rub)
+        out.append(track(fields.Uniform(), VACUUM, p, forces=(), walls=[wall], dt=1e-4,
+                         t_end=6e-3))
+    np.testing.assert_allclose(out[1].final.v, out[0].final.v, rtol=1e-9, atol=1e-9)
+    assert out[1].n_impacts[0] == 1
+    with pytest.raises(ValueError, match="STL"):
+        (tmp_path / "bad.stl").write_bytes(b"garbage" * 20)
+        C.read_stl(tmp_path / "bad.stl")
+
+
+def test_cylinder_inside_and_rotating():
+    # normal impact on the inside of a large pipe ~ plane; on a rotating hub the wall speed enters
+    # the tangential contact: a particle at rest touching a spinning hub is dragged along +theta
+    rub, steel = C.MATERIALS["rubber-seed001"], C.MATERIALS["steel-seed001"]
+    cc = C.WallContact(steel, 0.48, 0.16, 0.0)
+    pipe = C.Cylinder((0, 0, 0), (0, 0, 1), radius=0.05, inside=True, contact=cc)
+    p = Particles.create([[0.05 - 1.001e-3, 0, 0]], diameter=2e-3, density=1400,
+                         velocity=(1.0, 0, 0), material=rub)
+    res = track(fields.Uniform(), VACUUM, p, forces=(), walls=[pipe], dt=1e-4, t_end=4e-3,
+                contact_fraction=0.02)
+    assert -res.final.v[0, 0] == pytest.approx(0.534, abs=5e-3)
+    hub = C.Cylinder((0, 0, 0), (0, 0, 1), radius=0.01, inside=False, omega=100.0, contact=cc)
+    p = Particles.create([[0.011 + 1e-9, 0, 0]], diameter=2e-3, density=1400,
+                         velocity=(-0.5, 0, 0), material=rub)
+    res = track(fields.Uniform(), VACUUM, p, forces=(), walls=[hub], dt=1e-4, t_end=4e-3)
+    assert res.final.v[0, 1] > 0.05 and res.n_impacts[0] == 1
+
+
+def test_outlet_exit_and_residence_time():
+    # settling particle crosses an outlet plane at z = -h: exit time from the exact Stokes solution
+    from fullmodels.dem.tracking import WATER
+    d, rho_p, h = 50e-6, 2500.0, 1e-3
+    vt = (rho_p - WATER.rho) * 9.81 * d * d / (18 * WATER.mu)
+    tau = rho_p * d * d / (18 * WATER.mu)
+    out = C.Outlet((0, 0, -h), (0, 0, 1), name="bottom")
+    p = Particles.create(np.zeros((2, 3)) + [[0, 0, 0], [0, 0, 1.0]], diameter=d, density=rho_p)
+    dt = 1e-4
+    res = track(fields.Uniform(), WATER, p, drag="stokes", walls=[out], dt=dt, t_end=1.0)
+    t_exit = h / vt + tau   # x(t) = v_t (t - tau) for t >> tau
+    assert res.exit_surface(0) == "bottom" and res.exit_surface(1) is None
+    assert res.exit_time[0] == pytest.approx(t_exit, abs=dt * 1.01)
+    assert res.residence_time()[1] == 1.0
+    s = res.ensemble()
+    assert s["exits"] == {"bottom": 1, "inside": 1}
+    assert np.all(np.isnan(res.positions[-1, 0]))
