@@ -200,24 +200,33 @@ class MigrationSurfaceFit:
         return tuple(float(v) for v in unpack(res.x))
 
     def _cross_validate(self, terms, data, p, q):
+        """K-fold CV. When the data hold at least 2K distinct (β, Ca_e) points, folds leave out
+        whole parameter points (the error at fresh parameters, which is what a design query
+        asks); otherwise folds leave out samples."""
         y, z, beta, ca, v_y, v_z = data
         n = y.size
-        k = min(self.cv_folds, n)
         rng = np.random.default_rng(self.seed)
-        fold = rng.permutation(n) % k
+        groups, gid = np.unique(np.column_stack([beta, ca]), axis=0, return_inverse=True)
+        gid = gid.ravel()
+        grouped = len(groups) >= 2 * self.cv_folds
+        if grouped:
+            k = self.cv_folds
+            fold = (rng.permutation(len(groups)) % k)[gid]
+        else:
+            k = min(self.cv_folds, n)
+            fold = rng.permutation(n) % k
         num = den = 0.0
         worst = 0.0
-        pointwise = []
-        fold_models = []
+        pointwise, L_rel = [], []
+        full = self.model_()
         for f in range(k):
             tr, te = fold != f, fold == f
             sub = tuple(None if a is None else a[tr] for a in data)
             rows = self._rows(*sub)
-            if len(rows[0]) < len(terms):
+            if len(rows[0]) < len(terms) or not np.any(te):
                 continue
             coef, _, _ = self._solve(terms, rows, p, q)
             m = SurfaceModel(terms, coef, self.lb_, self.lc_, p, q)
-            fold_models.append(m)
             py, pz = m.velocity(y[te], z[te], beta[te], ca[te])
             sc = beta[te] ** p * ca[te] ** q
             err2 = (py - v_y[te]) ** 2 + (0.0 if v_z is None else (pz - v_z[te]) ** 2)
@@ -227,26 +236,28 @@ class MigrationSurfaceFit:
             worst = max(worst, float(np.max(np.sqrt(err2) / sc)))
             nz = ref2 > 0
             pointwise.append(np.sqrt(err2[nz] / ref2[nz]))
-        if not fold_models or den == 0:
+            # L_focus of the fold model vs the full model, at the parameter points it did not see
+            # (grouped) or at every parameter point (sample folds)
+            pts = groups[np.unique(gid[te])] if grouped else groups
+            L_f, _ = focusing_quadrature(m.v_y, pts[:, 0], pts[:, 1])
+            L_a, _ = focusing_quadrature(full.v_y, pts[:, 0], pts[:, 1])
+            with np.errstate(invalid="ignore", divide="ignore"):
+                rel = np.where(np.isfinite(L_f) & np.isfinite(L_a), L_f / L_a - 1.0, np.inf)
+            L_rel.append(rel)
+        if not pointwise or den == 0:
             raise ValueError("too few samples to cross-validate; add points or lower degrees")
         rms_ref = np.sqrt(den / n)
         out = {"surface_cv_nrmse": float(np.sqrt(num / den)),
-               "surface_cv_nmax": float(worst / rms_ref), "cv_folds": float(k)}
+               "surface_cv_nmax": float(worst / rms_ref), "cv_folds": float(k),
+               "cv_grouped_by_parameters": float(grouped)}
         pointwise = np.concatenate(pointwise)
         out["surface_cv_rel_median"] = float(np.median(pointwise))
         out["surface_cv_rel_max"] = float(np.max(pointwise))
         out["surface_cv_rel_p95"] = float(np.percentile(pointwise, 95))
-        # spread of L_focus between fold fits and the full fit, at the data's parameter points
-        pts = np.unique(np.column_stack([beta, ca]), axis=0)
-        full = self.model_()
-        L_full, _ = focusing_quadrature(full.v_y, pts[:, 0], pts[:, 1])
-        rel = []
-        for m in fold_models:
-            L_f, _ = focusing_quadrature(m.v_y, pts[:, 0], pts[:, 1])
-            rel.append((L_f - L_full) / L_full)
-        rel = np.array(rel)
-        out["L_focus_cv_rel"] = float(np.sqrt(np.mean(rel ** 2))) if np.all(np.isfinite(rel)) \
-            else float("inf")
+        L_rel = np.concatenate(L_rel)
+        out["L_focus_cv_rel"] = float(np.sqrt(np.mean(L_rel ** 2))) \
+            if np.all(np.isfinite(L_rel)) else float("inf")
+        out["L_focus_cv_rel_max"] = float(np.max(np.abs(L_rel)))
         return out
 
     def _check_fitted(self):
@@ -359,9 +370,9 @@ def write_migration_artifact(path, surface, table, *, name="migration", model, m
     fit_errors["surface_train_nrmse"] = surface.train_nrmse_
     fit_errors["focus_table_max_rel"] = table.max_rel_error_
     # L ~ integral of 1/|v|: its relative error is of the order of the local relative error of v.
-    # Estimate: the larger of the held-out 95th-percentile local error and the fold-to-fold
-    # spread of L, plus the table's own error. An estimate, not a bound (docs/surrogates.md).
-    fit_errors["L_focus_rel"] = max(fit_errors["L_focus_cv_rel"],
+    # Estimate: the larger of the held-out 95th-percentile local error and the largest change of
+    # L between fold fits and the full fit (at parameters the fold did not see), plus the table's own error. An estimate, not a bound (docs/surrogates.md).
+    fit_errors["L_focus_rel"] = max(fit_errors["L_focus_cv_rel_max"],
                                     fit_errors["surface_cv_rel_p95"]) + table.max_rel_error_
     fit_errors["n_samples"] = float(surface.n_samples_)
     domain = {"beta": {"lo": surface.beta_range_[0], "hi": surface.beta_range_[1], "log": True},

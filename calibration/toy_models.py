@@ -78,14 +78,23 @@ def _register():
 
     mig_domain = Domain.of(Dimension("beta", 0.1, 0.3, log=True),
                            Dimension("ca", 1e-3, 0.1, log=True))
-    betas, cas = [0.1, 0.17320508075688773, 0.3], [1e-3, 1e-2, 1e-1]
+    def toy_plan(n_params, n_pos):
+        from scipy.stats import qmc
+        u = qmc.Sobol(d=2, scramble=True, seed=7).random(n_params)
+        pts = []
+        for i, (ub, uc) in enumerate(u):
+            b = mig_domain["beta"].from_unit(ub)
+            c = mig_domain["ca"].from_unit(uc)
+            pts += migration_plan([b], [c], n_pos, seed=i)
+        # the corners of the (beta, ca) box, so that the fit interpolates
+        return pts + migration_plan([0.1, 0.3], [1e-3, 0.1], n_pos, seed=99)
     registry.register(registry.CampaignSpec(
         name="toy-migration", model="calibration.toy_models:analytic_migration",
         domain=mig_domain,
-        plans={"quick": registry.PlanChoice(lambda: migration_plan(betas, cas, 16, seed=0),
-                                            {"sleep": 0.0}, "3 x 3 (beta, ca) x 16 positions"),
-               "default": registry.PlanChoice(lambda: migration_plan(betas, cas, 32, seed=0),
-                                              {"sleep": 0.0}, "3 x 3 x 32")},
+        plans={"quick": registry.PlanChoice(lambda: toy_plan(16, 8), {"sleep": 0.0},
+                                            "(16 Sobol + 4 corner) (beta, ca) x 8 positions"),
+               "default": registry.PlanChoice(lambda: toy_plan(32, 16), {"sleep": 0.0},
+                                              "(32 + 4) x 16")},
         fitter="calibration.fit_migration:fit_campaign",
         surrogate="calibration.fit_migration:surrogate",
         holdout=lambda n, seed: holdout_points(mig_domain, n, seed),
@@ -112,3 +121,20 @@ def _register():
 
 
 _register()
+
+
+def build_toy_artifacts(out):
+    """Calibrate the two toy campaigns (quick plans, in-process) under ``out``; returns
+    {"migration": json path, "pump": json path}. For tests and benchmarks only."""
+    from pathlib import Path
+
+    from . import registry
+
+    out = Path(out)
+    paths = {}
+    for key, name in (("migration", "toy-migration"), ("pump", "toy-pump")):
+        result, path = registry.calibrate(name, "quick", out / name, workers=0, resume=True)
+        if path is None:
+            raise RuntimeError(f"toy campaign {name} failed: {result.failures}")
+        paths[key] = path
+    return paths

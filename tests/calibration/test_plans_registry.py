@@ -1,0 +1,59 @@
+"""Plans (deterministic qmc/grid) and the campaign registry with the test-only toy campaigns."""
+import json
+
+import numpy as np
+import pytest
+
+from calibration import registry
+from calibration.plans import Dimension, Domain, PlanSpec, grid, latin_hypercube, product, sobol
+
+D = Domain.of(Dimension("beta", 0.1, 0.3, log=True), Dimension("ca", 1e-3, 0.1, log=True),
+              Dimension("y", 0.0, 0.3))
+
+
+def test_plans_deterministic_and_inside():
+    for plan in (lambda s: sobol(D, 16, s), lambda s: latin_hypercube(D, 10, s)):
+        a, b, c = plan(1), plan(1), plan(2)
+        assert a == b and a != c
+        assert all(D.contains(p) for p in a)
+    assert len(sobol(D, 10)) == 16 and len(sobol(D, 10, exact=True)) == 10
+
+
+def test_grid_exact_ends_and_log_spacing():
+    g = grid(D, {"beta": 3, "ca": 3, "y": 2})
+    assert len(g) == 18
+    cas = sorted({p["ca"] for p in g})
+    assert cas == [1e-3, pytest.approx(1e-2, rel=1e-12), 0.1]
+    assert {p["y"] for p in g} == {0.0, 0.3}
+    assert len(product(grid(Domain.of(Dimension("a", 0, 1)), 2),
+                       grid(Domain.of(Dimension("b", 0, 1)), 3))) == 6
+    assert PlanSpec("grid", counts={"beta": 2, "ca": 1, "y": 1}).points(D)[0]["ca"] == \
+        pytest.approx(1e-2)
+    with pytest.raises(ValueError, match="valid kinds"):
+        PlanSpec("random").points(D)
+    with pytest.raises(ValueError, match="log scale"):
+        Dimension("x", 0.0, 1.0, log=True)
+
+
+def test_registry_planned_and_unknown(monkeypatch):
+    with pytest.raises(registry.CampaignNotAvailable, match="not available yet"):
+        registry.get("migration")
+    with pytest.raises(ValueError, match="valid names: .*pump-gear"):
+        registry.get("nonsense")
+
+
+def test_registry_toy_calibrate_and_validate(tmp_path):
+    import calibration.toy_models  # noqa: F401  (registers toy-migration, toy-pump)
+
+    result, path = registry.calibrate("toy-pump", "quick", tmp_path, workers=0)
+    assert result.complete and path.exists()
+    meta = json.loads(path.read_text())
+    assert meta["kind"] == "pump_correlation" and meta["campaign_hash"]
+    rep = registry.validate("toy-pump", path, holdout=4, seed=1)
+    assert set(rep) >= {"name", "points", "max_rel_error", "rms_rel_error"}
+    assert len(rep["points"]) == 4 and rep["passed"] is True
+    assert set(rep["points"][0]) == {"parameters", "full", "surrogate", "rel_error"}
+    # re-running calibrate with resume reuses every record
+    result2, _ = registry.calibrate("toy-pump", "quick", tmp_path, workers=0, resume=True)
+    assert result2.ran == [] and len(result2.skipped) == 12
+    assert np.isfinite(rep["max_rel_error"])

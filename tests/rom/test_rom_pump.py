@@ -1,0 +1,45 @@
+"""rom.pump on an artifact fitted to analytic curves (calibration.toy_models)."""
+import numpy as np
+import pytest
+
+import rom
+from calibration.toy_models import analytic_pump_curves
+from rom.errors import OutOfDomain
+
+
+def test_values_and_units(toy_artifacts):
+    p = toy_artifacts["pump"]
+    a, W, f, mu = 1.5e-6, 4e-6, 2.0, 1e-3
+    r = rom.pump_flow_rate("peristaltic", W, a, f, viscosity=mu, artifact=p)
+    q, eff, force = analytic_pump_curves(W / a)
+    art = rom.load_artifact(p)
+    tol = art.fit_errors["Q_over_a3omega_loo_max_rel"]
+    assert r.Q_over_a3omega == pytest.approx(q, abs=tol * 1.5)
+    omega = 2 * np.pi * f
+    assert r.Q_m3_per_s == pytest.approx(r.Q_over_a3omega * a ** 3 * omega, rel=1e-12)
+    assert r.Q_nl_per_h == pytest.approx(r.Q_m3_per_s * 1e12 * 3600, rel=1e-12)
+    assert r.force_N == pytest.approx(r.force_coefficient * 6 * np.pi * mu * omega * a ** 2)
+    assert r.efficiency == pytest.approx(eff, abs=0.1 * eff)
+    # Stokes flow: Q linear in frequency
+    r2 = rom.pump_flow_rate("peristaltic", W, a, 2 * f, artifact=p)
+    assert r2.Q_m3_per_s == pytest.approx(2 * r.Q_m3_per_s, rel=1e-12)
+
+
+def test_optimal_width(toy_artifacts):
+    W, e, edge, aid = rom.optimal_width("peristaltic", 1.5e-6, artifact=toy_artifacts["pump"])
+    assert not edge
+    assert W / 1.5e-6 == pytest.approx(6.7, rel=0.03)  # the analytic curve peaks at W/a = 6.7
+    assert aid.startswith("toy-pump@")
+
+
+def test_domain(toy_artifacts):
+    p = toy_artifacts["pump"]
+    with pytest.raises(OutOfDomain, match="width_over_a"):
+        rom.pump_flow_rate("peristaltic", 40e-6, 1.5e-6, 2.0, artifact=p)
+    with pytest.raises(OutOfDomain, match="height/radius"):
+        rom.pump_flow_rate("peristaltic", 4e-6, 1.5e-6, 2.0, height=9e-6, artifact=p)
+    rom.pump_flow_rate("peristaltic", 4e-6, 1.5e-6, 2.0, height=6e-6, artifact=p)
+    with pytest.raises(ValueError, match="valid designs"):
+        rom.pump_flow_rate("rotary", 4e-6, 1.5e-6, 2.0, artifact=p)
+    with pytest.raises(ValueError, match="positive"):
+        rom.pump_flow_rate("peristaltic", 4e-6, -1.5e-6, 2.0, artifact=p)
