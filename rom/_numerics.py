@@ -37,9 +37,10 @@ def gauss_legendre(n):
     return hit
 
 
-def check_domain(artifact, values, extrapolate, what=None):
+def check_domain(artifact, values, extrapolate, notes=None):
     """Raise :class:`OutOfDomain` if any of ``values`` ({input: array}) leaves the artifact's
-    domain (warn instead with ``extrapolate=True``). Inputs absent from the domain are ignored."""
+    domain (warn instead with ``extrapolate=True``). Inputs absent from the domain are ignored;
+    ``notes`` ({input: text}) explain an input in the message."""
     dom = artifact.domain
     problems = []
     for key, v in values.items():
@@ -52,10 +53,11 @@ def check_domain(artifact, values, extrapolate, what=None):
         bad = (v < lo - tol) | (v > hi + tol)
         if np.any(bad):
             worst = v[bad].ravel()[0]
-            problems.append(f"{key} = {worst:.6g} outside [{lo:.6g}, {hi:.6g}]")
+            note = (notes or {}).get(key)
+            problems.append(f"{key} = {worst:.6g} outside [{lo:.6g}, {hi:.6g}]"
+                            + (f" ({note})" if note else ""))
     if problems:
-        msg = (f"{'; '.join(problems)}: outside the validated domain of artifact {artifact.id}"
-               + (f" ({what})" if what else ""))
+        msg = f"{'; '.join(problems)}: outside the validated domain of artifact {artifact.id}"
         if not extrapolate:
             raise OutOfDomain(msg + "; pass extrapolate=True (--extrapolate) to evaluate anyway")
         warnings.warn("extrapolating: " + msg, ExtrapolationWarning, stacklevel=3)

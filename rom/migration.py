@@ -186,7 +186,7 @@ def migration_velocity(y, z, beta, ca, artifact=None, extrapolate=False):
         raise ValueError("the particle centre must lie within the available region "
                          "|y|, |z| <= (1 - beta)/2 (it would overlap a wall)")
     check_domain(art, {"beta": beta, "ca": ca, "position": frac}, extrapolate,
-                 "position = max(|y|, |z|) / ((1 - beta)/2)")
+                 {"position": "position = max(|y|, |z|) / ((1 - beta)/2)"})
     vy, vz = _surface(art).velocity(y, z, beta, ca)
     unc = float(art.fit_errors.get("surface_cv_nrmse", np.nan))
     return MigrationVelocity(vy, vz, unc, art.id)
@@ -215,7 +215,7 @@ def focusing_length(beta, ca, artifact=None, extrapolate=False, method="auto"):
     beta, ca = _check_params(beta, ca)
     # the path from 0.9 d to 0.01 d must lie where the surface was fitted
     check_domain(art, {"beta": beta, "ca": ca, "position": START_FRACTION}, extrapolate,
-                 "the focusing path starts at position 0.9")
+                 {"position": "the focusing path starts at 0.9 of the available distance"})
     has_table = "focus_coef_L" in art.arrays
     if method == "auto":
         method = "table" if has_table else "quadrature"

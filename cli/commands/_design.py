@@ -1,0 +1,120 @@
+"""Shared plumbing of the design-query commands (focus, migration-velocity, pump): artifact
+loading with one-line errors, rom error mapping, warnings on stderr, JSON/text output.
+Standard library only at module level."""
+import json
+import math
+import sys
+
+from ..errors import OutOfDomainError, UsageError
+
+SCHEMA_VERSION = 1
+
+
+def fail(code, message, json_mode):
+    """Print the one-line error (and a JSON object when --json) and exit with ``code``."""
+    message = " ".join(str(message).split())
+    if json_mode:
+        print(json.dumps({"error": message, "exit_code": code}))
+    print(f"partrom: error: {message}", file=sys.stderr)
+    sys.exit(code)
+
+
+def add_common(p, artifact_help):
+    p.add_argument("--artifact", metavar="PATH", help=artifact_help)
+    p.add_argument("--extrapolate", action="store_true",
+                   help="evaluate outside the artifact's validated domain (warning on stderr) "
+                        "instead of exit 3")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+
+
+def load(args, name, kind):
+    """The artifact of ``--artifact`` or the shipped default ``name``; exit 1 if missing/bad."""
+    from rom.artifact import default_artifact, load_artifact
+    from rom.errors import ArtifactError, ArtifactNotFound
+
+    try:
+        if args.artifact:
+            return load_artifact(args.artifact, kind=kind)
+        return default_artifact(name, kind=kind)
+    except ArtifactNotFound as exc:
+        if args.artifact:
+            fail(1, f"--artifact: {exc}", args.json)
+        fail(1, f"no shipped artifact {name!r} yet; run partrom calibrate {name}", args.json)
+    except ArtifactError as exc:
+        fail(1, f"artifact refused: {exc}", args.json)
+
+
+def call(args, fn, *a, **kw):
+    """Call a rom function: OutOfDomain -> exit 3, ExtrapolationWarning -> stderr warning."""
+    import warnings
+
+    from rom.errors import ExtrapolationWarning, OutOfDomain
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ExtrapolationWarning)
+        try:
+            out = fn(*a, **kw)
+        except OutOfDomain as exc:
+            raise OutOfDomainError(str(exc).replace("extrapolate=True (--extrapolate)",
+                                                    "--extrapolate")) from None
+    seen = set()
+    for w in caught:
+        if issubclass(w.category, ExtrapolationWarning):
+            msg = str(w.message)
+            if msg not in seen:
+                seen.add(msg)
+                print(f"partrom: warning: {msg}", file=sys.stderr)
+                args._extrapolated = True
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return out
+
+
+def clean(x):
+    """JSON-safe: numpy scalars -> float, non-finite -> None, recursively."""
+    if isinstance(x, dict):
+        return {k: clean(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [clean(v) for v in x]
+    if hasattr(x, "item") and not isinstance(x, (str, bytes)):
+        try:
+            x = x.item()
+        except (ValueError, TypeError):
+            return clean(x.tolist())
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def emit(args, obj, lines):
+    if args.json:
+        obj = {"schema": f"partrom.{args.command}/{SCHEMA_VERSION}", **obj,
+               "extrapolated": bool(getattr(args, "_extrapolated", False))}
+        print(json.dumps(clean(obj)))
+    else:
+        if getattr(args, "_extrapolated", False):
+            lines = lines + ["EXTRAPOLATED outside the validated domain: the uncertainty above "
+                             "holds inside the domain only"]
+        print("\n".join(lines))
+    return 0
+
+
+def fmt(v, unit="", digits=4):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "n/a" if v is None else ("inf" if v > 0 else str(v))
+    return f"{v:.{digits}g}{(' ' + unit) if unit else ''}"
+
+
+def need(args, *names):
+    """UsageError if any of the options (dest names) is missing."""
+    missing = [n for n in names if getattr(args, n) is None]
+    if missing:
+        flags = ", ".join("--" + n.replace("_", "-") for n in missing)
+        raise UsageError(f"missing {flags}")
+
+
+def forbid(args, why, *names):
+    given = [n for n in names if getattr(args, n) is not None]
+    if given:
+        flags = ", ".join("--" + n.replace("_", "-") for n in given)
+        raise UsageError(f"{flags} cannot be combined with {why}")

@@ -1,0 +1,92 @@
+"""partrom calibrate: run a calibration campaign and fit its surrogate artifact."""
+NAME = "calibrate"
+HELP = "run a calibration campaign (full model over a plan) and fit its artifact"
+DESCRIPTION = HELP + """
+
+Each point of the plan is one full-model call; its record is written atomically under a
+content-hash key in OUT/records, so an interrupted campaign continues with --resume (finished
+points are skipped). The artifact NAME.json + NAME.npz is written to OUT; copy it to
+rom/artifacts/ to ship it. Execution: a local process pool (--workers N, default 1; 0 runs
+in-process), an existing dask scheduler (--scheduler ADDRESS) or a dask LocalCluster
+(--dask-local N); dask needs the 'distributed' extra. Progress on stderr when it is a terminal.
+
+Campaigns: migration, pump-peristaltic, pump-gear (available once their full models register
+them). Exit 0 when every point ran and the artifact was written, 1 otherwise."""
+EPILOG = """examples:
+  partrom calibrate migration --plan quick --out runs/migration-quick --workers 2
+  partrom calibrate pump-peristaltic --plan default --out runs/pp --dask-local 2
+  partrom calibrate migration --plan default --out runs/mig --resume   # continue after a kill"""
+
+
+def add_args(p):
+    p.add_argument("name", metavar="NAME", help="campaign name (migration, pump-peristaltic, "
+                   "pump-gear)")
+    p.add_argument("--plan", choices=("quick", "default"), default="quick",
+                   help="sampling plan (default: quick)")
+    p.add_argument("--out", metavar="DIR", required=True, help="campaign directory")
+    ex = p.add_mutually_exclusive_group()
+    ex.add_argument("--workers", metavar="N", default="1", help="local worker processes "
+                    "(default 1; 0 = in-process)")
+    ex.add_argument("--scheduler", metavar="ADDRESS", help="dask.distributed scheduler address")
+    ex.add_argument("--dask-local", metavar="N", help="start a dask LocalCluster of N workers")
+    p.add_argument("--resume", action="store_true", help="continue a campaign in OUT")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def _count(text, name, lo):
+    from ..errors import UsageError
+
+    try:
+        n = int(str(text))
+    except ValueError:
+        raise UsageError(f"{name}: {text!r} is not an integer") from None
+    if n < lo:
+        raise UsageError(f"{name}: {n} must be >= {lo}")
+    return n
+
+
+def run(args):
+    import json
+
+    from ..errors import UsageError
+    from ._design import fail
+
+    workers = _count(args.workers, "--workers", 0)
+    dask_local = None if args.dask_local is None else _count(args.dask_local, "--dask-local", 1)
+    from calibration import registry
+
+    try:
+        registry.get(args.name)
+    except registry.CampaignNotAvailable as exc:
+        fail(1, exc, args.json)
+    except ValueError as exc:
+        raise UsageError(f"NAME: {exc}") from None
+    result, path = registry.calibrate(args.name, args.plan, args.out, workers=workers,
+                                      scheduler=args.scheduler, dask_local=dask_local,
+                                      resume=args.resume)
+    summary = {"name": args.name, "plan": args.plan, "out": str(args.out),
+               "points": len(set(result.keys)), "ran": len(result.ran),
+               "skipped": len(result.skipped), "failed": len(result.failures),
+               "failures": dict(list(result.failures.items())[:10]),
+               "elapsed_s": result.elapsed_s, "artifact": None if path is None else str(path)}
+    if path is not None:
+        from rom.artifact import load_artifact
+
+        art = load_artifact(path)
+        summary["artifact_id"] = art.id
+        summary["fit_errors"] = art.fit_errors
+    if args.json:
+        print(json.dumps({"schema": "partrom.calibrate/1", **summary}))
+    else:
+        print(f"{args.name} ({args.plan}): {summary['ran']} run, {summary['skipped']} already "
+              f"done, {summary['failed']} failed of {summary['points']} points in "
+              f"{result.elapsed_s:.1f} s")
+        for k, msg in list(result.failures.items())[:5]:
+            print(f"  failed {k}: {msg}")
+        if path is not None:
+            print(f"artifact {summary['artifact_id']} written to {path}")
+            for k, v in summary["fit_errors"].items():
+                print(f"  {k} = {v:.4g}")
+        else:
+            print("no artifact: some points failed; rerun with --resume")
+    return 0 if path is not None else 1

@@ -1,0 +1,211 @@
+"""partrom focus: focusing length of an elastic particle in a square channel (seed 003)."""
+from ..errors import UsageError
+from . import _design as D
+
+NAME = "focus"
+HELP = "focusing length of a soft particle in a square microchannel (from the migration surrogate)"
+DESCRIPTION = HELP + """
+
+A neo-Hookean particle of diameter D in pressure-driven inertialess flow in a square channel
+of side H migrates to the centreline. L_focus is the axial distance a particle released on the
+diagonal at 90% of the available distance from the centre travels before it reaches 1% of it
+(seed 003, eq. 15 definition), integrated on the shipped master migration surface.
+
+Give the groups directly (--beta D/H, --ca eta*u/(H*G)) or the dimensional quantities (unit
+strings such as 100um, 1kPa, 1mPa.s, 1cm/s, 10uL/min; bare numbers are SI). The seed's law
+0.29/(beta^3 Ca_e) is printed for comparison.
+
+Inverse mode: --target-length L with the dimensional inputs solves for the smallest mean velocity
+(or, with --solve-for shear-modulus, the largest shear modulus, i.e. the stiffest particle) that
+focuses within L.
+
+Exit codes: 0 ok, 1 no/refused artifact, 2 bad arguments, 3 outside the artifact's validated
+domain (unless --extrapolate)."""
+EPILOG = """examples:
+  partrom focus --beta 0.3 --ca 0.1
+  partrom focus --height 100um --diameter 30um --shear-modulus 1kPa --viscosity 1mPa.s \\
+                --mean-velocity 1cm/s
+  partrom focus --height 100um --diameter 30um --shear-modulus 1kPa --viscosity 1mPa.s \\
+                --flow-rate 10uL/min --json
+  partrom focus --target-length 2cm --height 100um --diameter 30um --shear-modulus 1kPa \\
+                --viscosity 1mPa.s                      # minimum mean velocity
+  partrom focus --target-length 2cm --height 100um --diameter 30um --viscosity 1mPa.s \\
+                --mean-velocity 1cm/s --solve-for shear-modulus"""
+
+_DIMENSIONAL = ("height", "diameter", "shear_modulus", "viscosity", "mean_velocity", "flow_rate")
+
+
+def add_args(p):
+    g = p.add_argument_group("dimensionless form")
+    g.add_argument("--beta", metavar="B", help="confinement D/H, in (0, 1)")
+    g.add_argument("--ca", metavar="C", help="elastic capillary number eta*u/(H*G), > 0")
+    g = p.add_argument_group("dimensional form (unit strings or SI numbers)")
+    g.add_argument("--height", metavar="H", help="channel side, e.g. 100um")
+    g.add_argument("--diameter", metavar="D", help="particle diameter, e.g. 30um")
+    g.add_argument("--shear-modulus", metavar="G", help="particle shear modulus, e.g. 1kPa")
+    g.add_argument("--viscosity", metavar="ETA", help="liquid viscosity, e.g. 1mPa.s")
+    g.add_argument("--mean-velocity", metavar="U", help="mean velocity Q/H^2, e.g. 1cm/s")
+    g.add_argument("--flow-rate", metavar="Q", help="volumetric flow rate, e.g. 10uL/min")
+    g = p.add_argument_group("inverse design")
+    g.add_argument("--target-length", metavar="L", help="focus within this length, e.g. 2cm")
+    g.add_argument("--solve-for", choices=("mean-velocity", "shear-modulus"),
+                   default="mean-velocity", help="unknown of the inverse problem "
+                   "(default: mean-velocity)")
+    D.add_common(p, "migration artifact (NAME.json, default: the shipped 'migration')")
+
+
+def _dimensional(args, solve=None):
+    from ..units import parse_quantity as q
+
+    H = q(args.height, "length", "--height", positive=True)
+    Dp = q(args.diameter, "length", "--diameter", positive=True)
+    eta = q(args.viscosity, "viscosity", "--viscosity", positive=True)
+    G = None if solve == "shear-modulus" else q(args.shear_modulus, "modulus", "--shear-modulus",
+                                                 positive=True)
+    u = None
+    if solve != "mean-velocity":
+        if (args.mean_velocity is None) == (args.flow_rate is None):
+            raise UsageError("give exactly one of --mean-velocity and --flow-rate")
+        if args.mean_velocity is not None:
+            u = q(args.mean_velocity, "velocity", "--mean-velocity", positive=True)
+        else:
+            u = q(args.flow_rate, "flow_rate", "--flow-rate", positive=True) / H ** 2
+    beta = Dp / H
+    if not beta < 1.0:
+        raise UsageError(f"--diameter {args.diameter} is not smaller than --height {args.height}: "
+                         f"beta = D/H = {beta:.4g} must lie in (0, 1)")
+    return H, Dp, eta, G, u, beta
+
+
+def _forward(args, art, beta, ca):
+    import rom
+
+    r = D.call(args, rom.focusing_length, beta, ca, artifact=art, extrapolate=args.extrapolate)
+    law = float(rom.focusing_length_law(beta, ca))
+    return r, law
+
+
+def run(args):
+    from ..units import parse_number
+
+    dims_given = [n for n in _DIMENSIONAL if getattr(args, n) is not None]
+    if args.target_length is not None:
+        return _inverse(args)
+    if args.beta is not None or args.ca is not None:
+        D.need(args, "beta", "ca")
+        D.forbid(args, "--beta/--ca (give either the groups or the dimensional quantities)",
+                 *dims_given)
+        beta = parse_number(args.beta, "--beta", 0.0, 1.0, lo_open=True, hi_open=True)
+        ca = parse_number(args.ca, "--ca", 0.0, None, lo_open=True)
+        art = D.load(args, "migration", "migration_surface")
+        r, law = _forward(args, art, beta, ca)
+        return D.emit(args, {
+            "beta": beta, "ca": ca, "L_focus_over_H": r.L_over_H, "L_focus_m": None,
+            "T_focus_over_H_per_u": r.T_over_H_per_u, "transit_time_s": None,
+            "uncertainty_rel": r.uncertainty_rel, "law_0p29": law, "artifact": r.artifact,
+            "method": r.method,
+        }, [f"beta = {beta:.4g}, Ca_e = {ca:.4g}",
+            f"L_focus = {D.fmt(r.L_over_H)} H   (+/- {D.fmt(100 * r.uncertainty_rel, '%', 2)})",
+            f"T_focus = {D.fmt(r.T_over_H_per_u)} H/u",
+            f"seed 003 law 0.29/(beta^3 Ca_e) = {D.fmt(law)} H",
+            f"artifact {r.artifact}"])
+    if not dims_given:
+        raise UsageError("give --beta and --ca, or --height, --diameter, --shear-modulus, "
+                         "--viscosity and one of --mean-velocity/--flow-rate")
+    D.need(args, "height", "diameter", "shear_modulus", "viscosity")
+    H, Dp, eta, G, u, beta = _dimensional(args)
+    ca = eta * u / (H * G)
+    art = D.load(args, "migration", "migration_surface")
+    r, law = _forward(args, art, beta, ca)
+    L_m = r.L_over_H * H
+    t_s = r.T_over_H_per_u * H / u
+    return D.emit(args, {
+        "beta": beta, "ca": ca, "L_focus_over_H": r.L_over_H, "L_focus_m": L_m,
+        "T_focus_over_H_per_u": r.T_over_H_per_u, "transit_time_s": t_s,
+        "uncertainty_rel": r.uncertainty_rel, "law_0p29": law, "law_0p29_m": law * H,
+        "artifact": r.artifact, "method": r.method,
+        "inputs_si": {"height_m": H, "diameter_m": Dp, "shear_modulus_Pa": G,
+                      "viscosity_Pa_s": eta, "mean_velocity_m_per_s": u,
+                      "flow_rate_m3_per_s": u * H * H},
+    }, [f"beta = D/H = {beta:.4g}, Ca_e = eta u/(H G) = {ca:.4g}",
+        f"L_focus = {D.fmt(L_m, 'm')} = {D.fmt(r.L_over_H)} H   "
+        f"(+/- {D.fmt(100 * r.uncertainty_rel, '%', 2)})",
+        f"transit time = {D.fmt(t_s, 's')}",
+        f"seed 003 law 0.29/(beta^3 Ca_e) = {D.fmt(law * H, 'm')}",
+        f"artifact {r.artifact}"])
+
+
+def _solve_ca(args, art, beta, target):
+    """Smallest Ca_e with L_focus(beta, Ca_e) <= target (L decreasing in Ca_e on the grid)."""
+    import numpy as np
+
+    import rom
+    from ..errors import OutOfDomainError
+
+    lo, hi = art.domain["ca"]["lo"], art.domain["ca"]["hi"]
+    if args.extrapolate:
+        lo, hi = lo * 1e-3, hi * 1e3
+    D.call(args, rom.focusing_length, beta, art.domain["ca"]["lo"], artifact=art,
+           extrapolate=args.extrapolate)  # beta domain check first
+    grid = np.geomspace(lo, hi, 241)
+    L = D.call(args, rom.focusing_length, beta, grid, artifact=art,
+               extrapolate=args.extrapolate).L_over_H
+    ok = np.flatnonzero(L <= target)
+    if ok.size == 0:
+        raise OutOfDomainError(
+            f"--target-length: even Ca_e = {hi:.4g} (the largest the artifact {art.id} covers) "
+            f"needs L_focus = {L[-1]:.4g} H > target {target:.4g} H")
+    i = int(ok[0])
+    if i == 0:
+        raise OutOfDomainError(
+            f"--target-length: already Ca_e = {lo:.4g} (the smallest the artifact {art.id} "
+            f"covers) focuses within {L[0]:.4g} H <= target {target:.4g} H; the threshold lies "
+            f"below the validated domain")
+    a, b = np.log(grid[i - 1]), np.log(grid[i])
+    for _ in range(60):  # bisection on ln Ca
+        m = 0.5 * (a + b)
+        Lm = rom.focusing_length(beta, float(np.exp(m)), artifact=art,
+                                 extrapolate=True).L_over_H
+        if Lm <= target:
+            b = m
+        else:
+            a = m
+    return float(np.exp(b))
+
+
+def _inverse(args):
+    from ..units import parse_quantity
+
+    if args.beta is not None or args.ca is not None:
+        raise UsageError("--target-length needs the dimensional form (--height, --diameter, ...), "
+                         "not --beta/--ca")
+    Lt = parse_quantity(args.target_length, "length", "--target-length", positive=True)
+    if args.solve_for == "mean-velocity":
+        D.need(args, "height", "diameter", "shear_modulus", "viscosity")
+        D.forbid(args, "--solve-for mean-velocity", "mean_velocity", "flow_rate")
+    else:
+        D.need(args, "height", "diameter", "viscosity")
+        D.forbid(args, "--solve-for shear-modulus", "shear_modulus")
+    H, Dp, eta, G, u, beta = _dimensional(args, solve=args.solve_for)
+    art = D.load(args, "migration", "migration_surface")
+    ca = _solve_ca(args, art, beta, Lt / H)
+    if args.solve_for == "mean-velocity":
+        u = ca * H * G / eta
+        solved = {"mean_velocity_min_m_per_s": u, "flow_rate_min_m3_per_s": u * H * H}
+        line = (f"mean velocity >= {D.fmt(u, 'm/s')} (flow rate >= "
+                f"{D.fmt(u * H * H * 6e10, 'uL/min')}) focuses within {D.fmt(Lt, 'm')}")
+    else:
+        G = eta * u / (H * ca)
+        solved = {"shear_modulus_max_Pa": G}
+        line = (f"shear modulus <= {D.fmt(G, 'Pa')} (softer particles focus faster) focuses "
+                f"within {D.fmt(Lt, 'm')}")
+    r, law = _forward(args, art, beta, ca)
+    return D.emit(args, {
+        "solve_for": args.solve_for, "target_length_m": Lt, **solved,
+        "beta": beta, "ca": ca, "L_focus_over_H": r.L_over_H, "L_focus_m": r.L_over_H * H,
+        "T_focus_over_H_per_u": r.T_over_H_per_u, "transit_time_s": r.T_over_H_per_u * H / u,
+        "uncertainty_rel": r.uncertainty_rel, "law_0p29": law, "law_0p29_m": law * H,
+        "artifact": r.artifact, "method": r.method,
+    }, [line, f"at beta = {beta:.4g}, Ca_e = {ca:.4g}: L_focus = {D.fmt(r.L_over_H * H, 'm')} "
+              f"(+/- {D.fmt(100 * r.uncertainty_rel, '%', 2)})",
+        f"seed 003 law 0.29/(beta^3 Ca_e) = {D.fmt(law * H, 'm')}", f"artifact {r.artifact}"])
