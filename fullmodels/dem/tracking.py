@@ -134,7 +134,9 @@ class TrackResult:
                         "residence_time": float(rt[i]), "exit": self.exit_surface(i),
                         "n_impacts": ni, "impacts_logged": len(imp), "impacts": imp,
                         "peak_contact_force": float(self.peak_force[i]),
-                        "re_max": float(self.re_max[i])})
+                        "re_max": float(self.re_max[i]),
+                        "final_position": self.final.x[i].tolist(),
+                        "final_velocity": self.final.v[i].tolist()})
         return out
 
     def ensemble(self):

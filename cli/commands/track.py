@@ -1,0 +1,77 @@
+"""partrom track: one-way particle tracking (DEM contacts) from a TOML scenario."""
+NAME = "track"
+HELP = "track particles through a prescribed flow with Hertz-Mindlin wall contacts (TOML scenario)"
+DESCRIPTION = HELP + """
+
+The scenario names the fluid ([fluid]), the velocity field ([field]: uniform, poiseuille,
+solid-body-rotation, rankine, burgers, gridded from .npz/.vtu, or a user function), the forces
+([forces]: drag law from 'partrom drag --list', gravity, buoyancy, pressure-gradient,
+virtual-mass, saffman-mei, magnus, viscous-torque; frame_omega for a rotating frame), particle
+groups ([[particles]]), walls and outlets ([[walls]]: plane, cylinder, stl, outlet) and the run
+([run]: dt, t_end, record_every, contact_fraction of the Rayleigh step). Prints the ensemble
+summary; writes trajectories.csv/.npz/.vtk and summary.json to --out."""
+EPILOG = """examples:
+  partrom track examples/settling.toml                 # rubber spheres settling in still water
+  partrom track examples/plate_impacts.toml --json --out /tmp/impacts
+  partrom track examples/solid_body_rotation.toml --plot spiral.png"""
+
+
+def add_args(p):
+    p.add_argument("scenario", metavar="SCENARIO.toml", help="scenario file (TOML)")
+    p.add_argument("--out", metavar="DIR", help="output directory (default: ./<scenario>-tracks)")
+    p.add_argument("--no-write", action="store_true", help="do not write trajectory files")
+    p.add_argument("--plot", metavar="PNG", help="write a plot of the trajectories (x-z plane)")
+    p.add_argument("--threads", type=int, metavar="N", help="numba threads (default: all)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def _fmt_summary(name, s, files):
+    lines = [f"{name}: {s['n_particles']} particles, t_end = {s['t_end']:g} s, drag {s['drag']}"]
+    lines.append("  exits: " + ", ".join(f"{k} {v}" for k, v in sorted(s["exits"].items())))
+    rt = s["residence_time"]
+    lines.append(f"  residence time [s]: mean {rt['mean']:.4g}  min {rt['min']:.4g}  "
+                 f"max {rt['max']:.4g}")
+    im = s["impacts"]
+    if im["total"]:
+        lines.append(f"  wall impacts: {im['total']} ({im['per_particle_mean']:.3g} per particle), "
+                     f"mean v_n {im['v_n_mean']:.4g} m/s, mean v_t {im['v_t_mean']:.4g} m/s, "
+                     f"peak contact force {im['peak_force_max']:.4g} N")
+    else:
+        lines.append("  wall impacts: 0")
+    if s["final_mean_velocity"] is not None:
+        v = s["final_mean_velocity"]
+        lines.append(f"  mean final velocity [m/s]: ({v[0]:.5g}, {v[1]:.5g}, {v[2]:.5g})")
+    lines.append(f"  max particle Re {s['re_max']:.4g}"
+                 + (f"  ({s['re_out_of_range']} particles beyond the drag law's range)"
+                    if s.get("re_out_of_range") else ""))
+    for k, path in (files or {}).items():
+        lines.append(f"  wrote {k}: {path}")
+    return "\n".join(lines)
+
+
+def run(args):
+    import json
+    from pathlib import Path
+
+    from cli.errors import UsageError
+    from fullmodels.dem import output
+    from fullmodels.dem.scenario import load_scenario
+
+    if args.threads is not None and args.threads < 1:
+        raise UsageError(f"--threads must be >= 1, got {args.threads}")
+    sc = load_scenario(args.scenario)
+    kw = {"threads": args.threads} if args.threads else {}
+    res = sc.run(**kw)
+    summary = res.ensemble()
+    files = {}
+    if not args.no_write:
+        out = Path(args.out) if args.out else Path.cwd() / f"{sc.name}-tracks"
+        files = output.write_all(res, out, extra={"scenario": str(args.scenario)})
+    if args.plot:
+        files["plot"] = str(output.plot_trajectories(res, args.plot))
+    if args.json:
+        print(json.dumps({"scenario": sc.name, "summary": summary, "files": files},
+                         default=float))
+    else:
+        print(_fmt_summary(sc.name, summary, files))
+    return 0

@@ -1,0 +1,131 @@
+"""Writers for tracking results: trajectories (CSV, NPZ, legacy-VTK polydata), summaries (JSON), plot."""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["write_csv", "write_npz", "write_vtk", "write_summary", "plot_trajectories",
+           "write_all"]
+
+
+def _atomic_write(path, writer, mode="w"):
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
+    os.close(fd)
+    try:
+        with open(tmp, mode) as f:
+            writer(f)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return path
+
+
+def write_csv(res, path):
+    """Long format: particle, t, x, y, z, vx, vy, vz (rows after a particle's exit are omitted)."""
+    nrec, n, _ = res.positions.shape
+    pid = np.repeat(np.arange(n)[None, :], nrec, 0).ravel()
+    t = np.repeat(res.times[:, None], n, 1).ravel()
+    X = res.positions.reshape(-1, 3)
+    V = res.velocities.reshape(-1, 3)
+    ok = np.all(np.isfinite(X), axis=1)
+    order = np.lexsort((t[ok], pid[ok]))
+    data = np.column_stack([pid[ok], t[ok], X[ok], V[ok]])[order]
+
+    def w(f):
+        f.write("particle,t,x,y,z,vx,vy,vz\n")
+        np.savetxt(f, data, delimiter=",", fmt=["%d"] + ["%.9g"] * 7)
+    return _atomic_write(path, w)
+
+
+def write_npz(res, path):
+    """All arrays of the result (loadable with ``allow_pickle=False``)."""
+    arrays = dict(times=res.times, positions=res.positions, velocities=res.velocities,
+                  diameters=res.diameters, exit_index=res.exit_index, exit_time=res.exit_time,
+                  impacts=res.impacts, n_impacts=res.n_impacts, peak_force=res.peak_force,
+                  re_max=res.re_max, final_x=res.final.x, final_v=res.final.v,
+                  final_omega=res.final.omega,
+                  surface_names=np.array(res.surface_names or [""], dtype="U64"))
+    return _atomic_write(path, lambda f: np.savez(f, **arrays), mode="wb")
+
+
+def write_vtk(res, path):
+    """Legacy VTK POLYDATA: one polyline per particle over its recorded (finite) positions, with
+    point data ``time``, ``particle`` and ``velocity`` (ParaView, meshio)."""
+    nrec, n, _ = res.positions.shape
+    pts, tt, pp, vv, lines = [], [], [], [], []
+    start = 0
+    for i in range(n):
+        ok = np.all(np.isfinite(res.positions[:, i]), axis=1)
+        k = int(ok.sum())
+        if k == 0:
+            continue
+        pts.append(res.positions[ok, i])
+        vv.append(res.velocities[ok, i])
+        tt.append(res.times[ok])
+        pp.append(np.full(k, i))
+        lines.append(np.arange(start, start + k))
+        start += k
+    P = np.concatenate(pts) if pts else np.zeros((0, 3))
+    V = np.concatenate(vv) if vv else np.zeros((0, 3))
+
+    def w(f):
+        f.write("# vtk DataFile Version 3.0\npartrom trajectories\nASCII\nDATASET POLYDATA\n")
+        f.write(f"POINTS {len(P)} double\n")
+        np.savetxt(f, P, fmt="%.9g")
+        size = sum(len(ln) + 1 for ln in lines)
+        f.write(f"LINES {len(lines)} {size}\n")
+        for ln in lines:
+            f.write(f"{len(ln)} " + " ".join(map(str, ln)) + "\n")
+        f.write(f"POINT_DATA {len(P)}\nSCALARS time double 1\nLOOKUP_TABLE default\n")
+        np.savetxt(f, np.concatenate(tt) if tt else np.zeros(0), fmt="%.9g")
+        f.write("SCALARS particle int 1\nLOOKUP_TABLE default\n")
+        np.savetxt(f, np.concatenate(pp) if pp else np.zeros(0), fmt="%d")
+        f.write("VECTORS velocity double\n")
+        np.savetxt(f, V, fmt="%.9g")
+    return _atomic_write(path, w)
+
+
+def write_summary(res, path, extra=None):
+    """JSON with the ensemble statistics and one record per particle."""
+    doc = {"ensemble": res.ensemble(), "particles": res.particle_summary(), "info": res.info}
+    if extra:
+        doc.update(extra)
+    return _atomic_write(path, lambda f: json.dump(doc, f, indent=1, default=float))
+
+
+def plot_trajectories(res, path, axes=(0, 2), max_particles=200):
+    """Projected trajectories (default x–z) to a PNG (matplotlib, Agg backend)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = "xyz"
+    fig, ax = plt.subplots(figsize=(6, 5), dpi=100)
+    n = res.positions.shape[1]
+    for i in range(0, n, max(1, n // max_particles)):
+        ax.plot(res.positions[:, i, axes[0]], res.positions[:, i, axes[1]], lw=0.8)
+    ax.set_xlabel(f"{names[axes[0]]} [m]")
+    ax.set_ylabel(f"{names[axes[1]]} [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_title(f"{n} particles, t = {res.t_end:g} s")
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+    return Path(path)
+
+
+def write_all(res, outdir, extra=None):
+    outdir = Path(outdir)
+    return {"csv": str(write_csv(res, outdir / "trajectories.csv")),
+            "npz": str(write_npz(res, outdir / "trajectories.npz")),
+            "vtk": str(write_vtk(res, outdir / "trajectories.vtk")),
+            "summary": str(write_summary(res, outdir / "summary.json", extra))}

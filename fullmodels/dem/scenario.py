@@ -1,0 +1,309 @@
+"""TOML tracking scenarios (stdlib ``tomllib``): fluid, field, particles, walls, forces, run length.
+
+A scenario has the tables ``[run]``, ``[fluid]``, ``[field]``, ``[forces]``, one or more
+``[[particles]]`` groups and optional ``[[walls]]``. Unknown keys are errors (so typos do not pass
+silently); every error is a one-line ``ValueError`` naming the table, key and accepted values.
+Paths (STL, VTK, NPZ) are relative to the scenario file. See ``examples/*.toml``.
+"""
+from __future__ import annotations
+
+import importlib
+import math
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import contacts as C
+from . import fields as F
+from . import forces as FO
+from .tracking import AIR, WATER, Fluid, Particles
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib  # type: ignore
+
+__all__ = ["Scenario", "load_scenario", "parse_scenario"]
+
+RUN_KEYS = {"dt", "t_end", "record_every", "scheme", "contact_fraction", "clamp_normal",
+            "restitution_mode", "seed", "max_impacts", "threads", "name", "description"}
+FORCE_KEYS = {"drag", "voidage", "sphericity", "enabled", "gravity", "frame_omega", "cvm"}
+PARTICLE_KEYS = {"n", "diameter", "density", "material", "position", "positions", "box",
+                 "velocity", "omega", "name"}
+WALL_KEYS = {"type", "name", "point", "normal", "axis", "radius", "inside", "omega", "file",
+             "scale", "material", "restitution", "friction", "rolling_friction"}
+
+
+def _err(where, msg):
+    return ValueError(f"scenario {where}: {msg}")
+
+
+def _check_keys(table, allowed, where):
+    if not isinstance(table, dict):
+        raise _err(where, f"must be a table, got {type(table).__name__}")
+    bad = sorted(set(table) - set(allowed))
+    if bad:
+        raise _err(where, f"unknown key(s) {', '.join(bad)}; allowed: {', '.join(sorted(allowed))}")
+
+
+def _num(table, key, where, default=None, lo=None, hi=None, positive=False):
+    if key not in table:
+        if default is None:
+            raise _err(where, f"missing required key '{key}'")
+        return default
+    v = table[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise _err(where, f"'{key}' must be a finite number, got {v!r}")
+    if positive and not v > 0:
+        raise _err(where, f"'{key}' must be > 0, got {v}")
+    if (lo is not None and v < lo) or (hi is not None and v > hi):
+        raise _err(where, f"'{key}' = {v} outside [{lo}, {hi}]")
+    return float(v)
+
+
+def _vec(table, key, where, default=None):
+    if key not in table:
+        if default is None:
+            raise _err(where, f"missing required key '{key}'")
+        return tuple(default)
+    v = table[key]
+    if (not isinstance(v, list) or len(v) != 3
+            or not all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in v)):
+        raise _err(where, f"'{key}' must be a list of 3 numbers, got {v!r}")
+    return tuple(float(c) for c in v)
+
+
+def _material(spec, where):
+    if isinstance(spec, str):
+        if spec not in C.MATERIALS:
+            raise _err(where, f"unknown material {spec!r}; known: {', '.join(sorted(C.MATERIALS))} "
+                       "(or a table {E = ..., nu = ...} / {G = ..., nu = ...})")
+        return C.MATERIALS[spec]
+    if isinstance(spec, dict):
+        _check_keys(spec, {"E", "G", "nu", "rho"}, where + ".material")
+        nu = _num(spec, "nu", where + ".material")
+        if "E" in spec:
+            return C.Material(_num(spec, "E", where + ".material", positive=True), nu)
+        return C.Material.from_shear(_num(spec, "G", where + ".material", positive=True), nu)
+    raise _err(where, f"material must be a name or a table, got {spec!r}")
+
+
+@dataclass
+class Scenario:
+    name: str
+    field: object
+    fluid: Fluid
+    particles: Particles
+    walls: tuple
+    options: dict
+    description: str = ""
+
+    def run(self, **overrides):
+        from .tracking import track
+
+        kw = dict(self.options)
+        kw.update(overrides)
+        return track(self.field, self.fluid, self.particles, walls=self.walls, **kw)
+
+
+def _field(t, base, fluid):
+    where = "[field]"
+    if not isinstance(t, dict) or "type" not in t:
+        raise _err(where, "needs 'type' = uniform | poiseuille | solid-body-rotation | rankine | "
+                   "burgers | gridded | user")
+    kind = t["type"]
+    center = tuple(t.get("center", (0.0, 0.0)))
+    allowed = {"uniform": {"type", "velocity"},
+               "poiseuille": {"type", "u_max", "radius", "center"},
+               "solid-body-rotation": {"type", "omega", "center"},
+               "rankine": {"type", "circulation", "core_radius", "center"},
+               "burgers": {"type", "circulation", "strain", "nu", "center"},
+               "gridded": {"type", "file", "array"},
+               "user": {"type", "function", "lower", "upper", "shape"}}
+    if kind not in allowed:
+        raise _err(where, f"unknown type {kind!r}; valid: {', '.join(sorted(allowed))}")
+    _check_keys(t, allowed[kind], where)
+    if kind == "uniform":
+        return F.Uniform(_vec(t, "velocity", where, (0, 0, 0)))
+    if kind == "poiseuille":
+        return F.Poiseuille(_num(t, "u_max", where), _num(t, "radius", where, positive=True),
+                            center)
+    if kind == "solid-body-rotation":
+        return F.SolidBodyRotation(_num(t, "omega", where), center)
+    if kind == "rankine":
+        return F.RankineVortex(_num(t, "circulation", where),
+                               _num(t, "core_radius", where, positive=True), center)
+    if kind == "burgers":
+        nu = _num(t, "nu", where, default=fluid.mu / fluid.rho if fluid.rho > 0 else None)
+        return F.BurgersVortex(_num(t, "circulation", where),
+                               _num(t, "strain", where, positive=True), nu, center)
+    if kind == "gridded":
+        if "file" not in t:
+            raise _err(where, "gridded field needs 'file' (.npz, or .vtu/.vtk/... read by meshio)")
+        path = base / t["file"]
+        if not path.exists():
+            raise _err(where, f"file not found: {path}")
+        if path.suffix == ".npz":
+            return F.gridded_from_npz(path, t.get("array", "velocity"))
+        return F.gridded_from_vtk(path, t.get("array"))
+    spec = t.get("function", "")
+    if not isinstance(spec, str) or ":" not in spec:
+        raise _err(where, f"user field needs function = 'module:name', got {spec!r}")
+    mod, fn = spec.split(":", 1)
+    sys.path.insert(0, str(base))
+    try:
+        func = getattr(importlib.import_module(mod), fn)
+    except (ImportError, AttributeError) as exc:
+        raise _err(where, f"cannot import {spec!r}: {exc}") from None
+    finally:
+        sys.path.pop(0)
+    shape = t.get("shape", [33, 33, 33])
+    return F.user_function_field(func, _vec(t, "lower", where), _vec(t, "upper", where), shape)
+
+
+def _particles(groups, rng):
+    if not isinstance(groups, list) or not groups:
+        raise _err("[[particles]]", "at least one [[particles]] group is required")
+    out = None
+    for gi, g in enumerate(groups):
+        where = f"[[particles]] #{gi + 1}"
+        _check_keys(g, PARTICLE_KEYS, where)
+        d = _num(g, "diameter", where, positive=True)
+        rho = _num(g, "density", where, positive=True)
+        mat = _material(g.get("material", "rubber-seed001"), where)
+        if "positions" in g:
+            x = np.asarray(g["positions"], float)
+            if x.ndim != 2 or x.shape[1] != 3:
+                raise _err(where, f"'positions' must be a list of [x, y, z], got shape {x.shape}")
+        else:
+            n = g.get("n", 1)
+            if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+                raise _err(where, f"'n' must be an integer >= 1, got {n!r}")
+            if "box" in g:
+                _check_keys(g["box"], {"lower", "upper"}, where + ".box")
+                lo = np.array(_vec(g["box"], "lower", where + ".box"))
+                hi = np.array(_vec(g["box"], "upper", where + ".box"))
+                if np.any(hi < lo):
+                    raise _err(where, f"box upper {hi.tolist()} below lower {lo.tolist()}")
+                x = rng.uniform(lo, hi, (n, 3))
+            else:
+                x = np.tile(np.array(_vec(g, "position", where)), (n, 1))
+        p = Particles.create(x, d, rho, velocity=_vec(g, "velocity", where, (0, 0, 0)),
+                             omega=_vec(g, "omega", where, (0, 0, 0)), material=mat)
+        out = p if out is None else out.concat(p)
+    return out
+
+
+def _walls(items, base):
+    if items is None:
+        return ()
+    if not isinstance(items, list):
+        raise _err("[[walls]]", "must be an array of tables [[walls]]")
+    walls = []
+    for wi, w in enumerate(items):
+        where = f"[[walls]] #{wi + 1}"
+        _check_keys(w, WALL_KEYS, where)
+        typ = w.get("type")
+        name = str(w.get("name", f"{typ}-{wi + 1}"))
+        if typ == "outlet":
+            walls.append(C.Outlet(_vec(w, "point", where), _vec(w, "normal", where), name))
+            continue
+        cc = C.WallContact(_material(w.get("material", "steel-seed001"), where),
+                           _num(w, "restitution", where, 0.48, lo=1e-6, hi=1.0),
+                           _num(w, "friction", where, 0.16, lo=0.0),
+                           _num(w, "rolling_friction", where, 0.01, lo=0.0))
+        if typ == "plane":
+            walls.append(C.Plane(_vec(w, "point", where), _vec(w, "normal", where), name, cc))
+        elif typ == "cylinder":
+            walls.append(C.Cylinder(_vec(w, "point", where), _vec(w, "axis", where),
+                                    _num(w, "radius", where, positive=True),
+                                    bool(w.get("inside", True)), _num(w, "omega", where, 0.0),
+                                    name, cc))
+        elif typ == "stl":
+            if "file" not in w:
+                raise _err(where, "stl wall needs 'file'")
+            path = base / w["file"]
+            if not path.exists():
+                raise _err(where, f"file not found: {path}")
+            walls.append(C.TriangleSurface.from_stl(path, _num(w, "scale", where, 1.0,
+                                                                 positive=True),
+                                                    name=name, contact=cc))
+        else:
+            raise _err(where, f"unknown wall type {typ!r}; valid: cylinder, outlet, plane, stl")
+    return tuple(walls)
+
+
+def parse_scenario(doc, base=Path(".")):
+    """Build a :class:`Scenario` from a parsed TOML document (a dict)."""
+    _check_keys(doc, {"run", "fluid", "field", "forces", "particles", "walls"}, "file")
+    run = doc.get("run", {})
+    _check_keys(run, RUN_KEYS, "[run]")
+    fo = doc.get("forces", {})
+    _check_keys(fo, FORCE_KEYS, "[forces]")
+    enabled = fo.get("enabled", list(FO.DEFAULT_FORCES))
+    if not isinstance(enabled, list):
+        raise _err("[forces]", f"'enabled' must be a list of force names, got {enabled!r}")
+    for name in enabled:
+        FO.get_force(name)
+    from . import drag as D
+
+    law = D.get_drag_law(fo.get("drag", "sphere-drag"))
+    law.params(_num(fo, "voidage", "[forces]", 1.0), _num(fo, "sphericity", "[forces]", 1.0))
+    rng = np.random.default_rng(int(run.get("seed", 0)))
+    options = dict(
+        dt=_num(run, "dt", "[run]", positive=True),
+        t_end=_num(run, "t_end", "[run]", positive=True),
+        record_every=int(_num(run, "record_every", "[run]", 1, lo=1)),
+        scheme=run.get("scheme", "analytic"),
+        contact_fraction=_num(run, "contact_fraction", "[run]", 0.18, lo=1e-6, hi=1.0),
+        clamp_normal=bool(run.get("clamp_normal", True)),
+        restitution_mode=run.get("restitution_mode", "input"),
+        max_impacts=int(_num(run, "max_impacts", "[run]", 32, lo=1)),
+        drag=law.name, voidage=_num(fo, "voidage", "[forces]", 1.0),
+        sphericity=_num(fo, "sphericity", "[forces]", 1.0), forces=tuple(enabled),
+        gravity=_vec(fo, "gravity", "[forces]", (0, 0, -9.81)),
+        frame_omega=_vec(fo, "frame_omega", "[forces]", (0, 0, 0)),
+        cvm=_num(fo, "cvm", "[forces]", 0.5, lo=0.0, hi=1.0),
+    )
+    if "threads" in run:
+        options["threads"] = int(_num(run, "threads", "[run]", lo=1))
+    if options["scheme"] not in ("analytic", "midpoint"):
+        raise _err("[run]", f"scheme must be 'analytic' or 'midpoint', got {options['scheme']!r}")
+    if options["restitution_mode"] not in ("input", "effective"):
+        raise _err("[run]", "restitution_mode must be 'input' or 'effective', got "
+                   f"{options['restitution_mode']!r}")
+    steps = options["t_end"] / options["dt"]
+    if abs(steps - round(steps)) > 1e-6 * steps:
+        raise _err("[run]", f"t_end = {options['t_end']} is not a whole number of dt = "
+                   f"{options['dt']} steps")
+    ft = doc.get("fluid", {})
+    _check_keys(ft, {"preset", "rho", "mu"}, "[fluid]")
+    if "preset" in ft:
+        presets = {"water": WATER, "air": AIR, "vacuum": Fluid(0.0, 1e-20)}
+        if ft["preset"] not in presets:
+            raise _err("[fluid]", f"unknown preset {ft['preset']!r}; valid: air, vacuum, water")
+        fluid = presets[ft["preset"]]
+    else:
+        fluid = Fluid(_num(ft, "rho", "[fluid]", lo=0.0), _num(ft, "mu", "[fluid]", positive=True))
+    field = _field(doc.get("field", {"type": "uniform"}), base, fluid)
+    particles = _particles(doc.get("particles"), rng)
+    walls = _walls(doc.get("walls"), base)
+    return Scenario(str(run.get("name", "scenario")), field, fluid, particles, walls, options,
+                    str(run.get("description", "")))
+
+
+def load_scenario(path):
+    """Read and validate a scenario TOML file; errors are one-line ``ValueError``."""
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"scenario file not found: {path}")
+    try:
+        doc = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"scenario {path.name}: invalid TOML: {exc}") from None
+    sc = parse_scenario(doc, path.parent)
+    if sc.name == "scenario":
+        sc.name = path.stem
+    return sc
