@@ -59,66 +59,143 @@ def _gauss_seidel(indptr, indices, data, dinv, x, b, forward):
             x[i, c] = s[c] * dinv[i]
 
 
-def lattice_aggregation(mesh, block=None):
-    """Geometric aggregates of neighbouring free Q2 nodes on a structured lattice.
-
-    ``block``: nodes per aggregate along each axis (an int or 3 ints). Default: 3 along axes whose
-    element size is within a factor 2 of the smallest one, 1 along coarser axes (semi-coarsening:
-    the strong couplings of an anisotropic element run along its short edges).
-    Returns the CSR aggregation operator ``(n_free, n_aggregates)`` for
-    ``aggregate=("predefined", {"AggOp": ...})``. With pyamg's default strength-based aggregation
-    the dense Q2 stencil (up to 125 neighbours) gave a coarsening ratio of ~70 on the first level and
-    58 FGMRES iterations on a 16^3 duct; 3x3x3 lattice aggregates (ratio ~27) gave 26-35.
-    A leftover of fewer than ``block`` nodes at the end of an axis joins the last aggregate.
-    """
-    if block is None:
-        h = np.asarray(mesh.h, dtype=float)
-        block = tuple(3 if hd <= 2.0 * h.min() else 1 for hd in h)
-    blocks = (int(block),) * 3 if np.isscalar(block) else tuple(int(b) for b in block)
-    if len(blocks) != 3 or min(blocks) < 1:
-        raise ValueError(f"block = {block!r} is invalid; must be an integer >= 1 or 3 such integers")
-    ids = []
-    for f, b in zip(mesh.free_nodes_1d(), blocks):
-        n = f.size
+def _lattice_agg(shape, blocks):
+    """Aggregate a lattice ``shape = (nx, ny, nz)`` (x fastest) in boxes of ``blocks`` nodes per axis."""
+    ids, nagg = [], []
+    for n, b in zip(shape, blocks):
         na = max(n // b, 1)
         ids.append(np.minimum(np.arange(n) // b, na - 1))
+        nagg.append(na)
     ax, ay, az = ids
-    nax, nay, naz = (int(a.max()) + 1 for a in ids)
-    agg = (ax[None, None, :] + nax * (ay[None, :, None] + nay * az[:, None, None])).ravel()
+    agg = (ax[None, None, :] + nagg[0] * (ay[None, :, None] + nagg[1] * az[:, None, None])).ravel()
     n = agg.size
-    return sp.csr_matrix((np.ones(n), (np.arange(n), agg)), shape=(n, nax * nay * naz))
+    return sp.csr_matrix((np.ones(n), (np.arange(n), agg)), shape=(n, int(np.prod(nagg)))), tuple(nagg)
+
+
+def lattice_aggregation(mesh, block=None, coarse_block=2, max_coarse=400):
+    """Geometric aggregates for every AMG level of a structured Q2 lattice.
+
+    Level 0 aggregates ``block`` free Q2 nodes per axis (default 3 along axes whose element size is
+    within a factor 2 of the smallest one, 1 along coarser axes: semi-coarsening, since the strong
+    couplings of an anisotropic element run along its short edges); each further level aggregates
+    the previous aggregate lattice by ``coarse_block`` per axis (same anisotropy rule, relative to the
+    level's spacing) until at most ``max_coarse`` aggregates remain. A leftover of fewer than
+    ``block`` nodes at the end of an axis joins the last aggregate.
+
+    Returns a list of CSR aggregation operators for ``aggregate=[("predefined", {"AggOp": A}), ...]``.
+    Measured on a 16^3 duct: pyamg's strength-based aggregation coarsened the dense Q2 stencil
+    (up to 125 neighbours) by ~70 on the first level and needed 58 FGMRES iterations; 3x3x3 lattice
+    aggregates (ratio ~27) 26-35.
+    """
+    h = np.asarray(mesh.h, dtype=float)
+
+    def rule(spacing, b):
+        return tuple(b if sd <= 2.0 * spacing.min() else 1 for sd in spacing)
+
+    blocks = rule(h, 3) if block is None else ((int(block),) * 3 if np.isscalar(block) else tuple(int(b) for b in block))
+    if len(blocks) != 3 or min(blocks) < 1:
+        raise ValueError(f"block = {block!r} is invalid; must be an integer >= 1 or 3 such integers")
+    shape = tuple(f.size for f in mesh.free_nodes_1d())
+    spacing = h / 2.0
+    out = []
+    while True:
+        A, new_shape = _lattice_agg(shape, blocks)
+        out.append(A)
+        spacing = spacing * np.asarray(shape) / np.asarray(new_shape)
+        shape = new_shape
+        if int(np.prod(shape)) <= max_coarse or all(s == 1 for s in shape):
+            break
+        blocks = rule(spacing, int(coarse_block))
+        if all(b == 1 or s < 2 for b, s in zip(blocks, shape)):
+            break
+    return out
+
+
+def _jacobi_smoothed_prolongator(A, T, omega=4.0 / 3.0):
+    """SA prolongator ``P = (I - omega/rho D^-1 A) T`` (Vanek, Mandel & Brezina, Computing 56 (1996)
+    179, eq. 3.4; pyamg's default ``('jacobi', {'omega': 4/3})``), with ``rho = rho(D^-1 A)`` from a
+    symmetric Lanczos estimate on ``D^-1/2 A D^-1/2`` (pyamg's nonsymmetric Arnoldi estimate took
+    most of the set-up time: 4.3 of 10 s at 333k DOFs)."""
+    import scipy.sparse.linalg as spla
+
+    d = A.diagonal()
+    s = 1.0 / np.sqrt(d)
+    S = sp.diags(s) @ A @ sp.diags(s)
+    if A.shape[0] <= 200:
+        rho = float(np.linalg.eigvalsh(S.toarray())[-1])
+    else:
+        v0 = np.random.default_rng(0).standard_normal(A.shape[0])
+        rho = float(spla.eigsh(S, k=1, which="LA", tol=1e-2, v0=v0, return_eigenvectors=False)[0])
+        rho *= 1.01                                   # Lanczos approaches from below
+    AT = A @ T
+    P = T - sp.diags((omega / rho) / d) @ AT
+    return sp.csr_matrix(P)
 
 
 class BlockVCycle:
-    """V-cycle approximating ``K^{-1}`` on ``(n, k)`` blocks, from a pyamg SA hierarchy of ``K``.
+    """V-cycle approximating ``K^{-1}`` on ``(n, k)`` blocks, from one smoothed-aggregation hierarchy of ``K``.
 
-    Parameters: ``K`` symmetric positive (semi-)definite CSR; ``max_coarse`` coarsest size;
-    extra keyword arguments go to :func:`pyamg.smoothed_aggregation_solver`.
+    Parameters: ``K`` symmetric positive (semi-)definite CSR. With ``aggregates`` (a list of CSR
+    aggregation operators, one per level, e.g. from :func:`lattice_aggregation`) the hierarchy is built
+    here from those aggregates with pyamg's ``fit_candidates`` (constant near-null space) and Jacobi
+    prolongation smoothing; otherwise by :func:`pyamg.smoothed_aggregation_solver` with ``max_coarse``
+    and ``sa_kwargs``.
     """
 
-    def __init__(self, K, max_coarse=400, **sa_kwargs):
-        import pyamg
-
+    def __init__(self, K, aggregates=None, max_coarse=400, **sa_kwargs):
         K = sp.csr_matrix(K)
-        sa_kwargs.setdefault("symmetry", "hermitian")
-        ml = pyamg.smoothed_aggregation_solver(K, max_coarse=max_coarse, keep=False, **sa_kwargs)
+        self.n = K.shape[0]
+        mats = []   # (A, P) per level
+        if aggregates is not None:
+            from pyamg.aggregation import fit_candidates
+
+            A = K
+            Bc = np.ones((K.shape[0], 1))
+            for Agg in aggregates:
+                if A.shape[0] <= 1 or Agg.shape[1] >= A.shape[0]:
+                    break
+                if Agg.shape[0] != A.shape[0]:
+                    raise ValueError(f"aggregation operator has {Agg.shape[0]} rows, level matrix {A.shape[0]}")
+                # improve the candidate by relaxing A b = 0 (pyamg's default improve_candidates:
+                # 4 symmetric Gauss-Seidel sweeps); worth 43 vs 50 iterations on a 24^3 duct
+                A.sort_indices()
+                Bc = np.ascontiguousarray(Bc, dtype=float)
+                zero = np.zeros_like(Bc)
+                dinv = 1.0 / A.diagonal()
+                for _ in range(4):
+                    _gauss_seidel(A.indptr, A.indices, A.data, dinv, Bc, zero, True)
+                    _gauss_seidel(A.indptr, A.indices, A.data, dinv, Bc, zero, False)
+                T, Bc = fit_candidates(sp.csr_matrix(Agg), Bc)
+                P = _jacobi_smoothed_prolongator(A, sp.csr_matrix(T))
+                mats.append((A, P))
+                R = P.T.tocsr()
+                A = sp.csr_matrix(R @ (A @ P))
+            mats.append((A, None))
+        else:
+            import pyamg
+
+            sa_kwargs.setdefault("symmetry", "hermitian")
+            ml = pyamg.smoothed_aggregation_solver(K, max_coarse=max_coarse, keep=False, **sa_kwargs)
+            for lev in ml.levels:
+                mats.append((sp.csr_matrix(lev.A), sp.csr_matrix(lev.P) if hasattr(lev, "P") else None))
         self.levels = []
-        for lev in ml.levels:
-            A = sp.csr_matrix(lev.A)
+        for A, P in mats:
+            A = sp.csr_matrix(A)
             A.sort_indices()
             d = A.diagonal()
             if np.any(d <= 0):
                 raise ValueError("BlockVCycle needs a matrix with a positive diagonal")
             entry = {"A": A, "dinv": 1.0 / d, "indptr": A.indptr, "indices": A.indices}
-            if hasattr(lev, "P"):
-                entry["P"] = sp.csr_matrix(lev.P)
-                entry["R"] = sp.csr_matrix(lev.R) if hasattr(lev, "R") else entry["P"].T.tocsr()
+            if P is not None:
+                entry["P"] = P
+                entry["R"] = P.T.tocsr()
             self.levels.append(entry)
         Ac = self.levels[-1]["A"].toarray()
         self.coarse_pinv = sla.pinvh(Ac)
-        self.n = K.shape[0]
-        self.operator_complexity = ml.operator_complexity()
-        self.grid_complexity = ml.grid_complexity()
+        nnz = [L["A"].nnz for L in self.levels]
+        rows = [L["A"].shape[0] for L in self.levels]
+        self.operator_complexity = sum(nnz) / nnz[0]
+        self.grid_complexity = sum(rows) / rows[0]
 
     @property
     def n_levels(self):

@@ -107,7 +107,7 @@ class StokesSolver:
     """
 
     def __init__(self, mesh, viscosity, tol=1e-8, maxiter=500, restart=40, schur_iterations=5,
-                 aggregation="lattice", amg_kwargs=None):
+                 aggregation="lattice", lattice_coarse_block=2, amg_kwargs=None):
         self.mesh = mesh
         self.viscosity = _positive("viscosity", viscosity)
         self.tol = _positive("tol", tol, upper=1.0)
@@ -158,8 +158,8 @@ class StokesSolver:
         t0 = time.perf_counter()
         kw = dict(amg_kwargs or {})
         if aggregation == "lattice":
-            kw.setdefault("aggregate", [("predefined", {"AggOp": lattice_aggregation(mesh)})]
-                          + ["standard"] * 20)
+            kw.setdefault("aggregates", lattice_aggregation(mesh, coarse_block=lattice_coarse_block,
+                                                            max_coarse=kw.get("max_coarse", 400)))
         elif aggregation != "standard":
             raise ValueError(f"aggregation = {aggregation!r} is invalid; must be 'lattice' or 'standard'")
         self.amg = BlockVCycle(K, **kw)
