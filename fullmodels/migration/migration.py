@@ -6,7 +6,9 @@ Protocol of one quasi-steady point (``quasi_steady_velocity``):
    unit-mean-velocity duct flow (``duct.SquareDuctFlow``), in a frame moving with the particle's
    axial velocity;
 2. integrate through the deformation transient (``t_transient``; seed 003: the deformation peaks
-   within ~0.6 H/ū) and then over a measuring window ``t_window``;
+   within ~0.6 H/ū) and then over a measuring window ``t_window``, holding the particle at its
+   cross-section point (after each step it is moved back laterally and the displacement is
+   accumulated: ``particle.simulate(pin_lateral=True)``), so the velocity belongs to (y, z);
 3. the migration velocity (v_y, v_z) is the least-squares slope of the volume centroid over the
    window; the axial velocity likewise;
 4. repeat with the flow reversed (−Q). Stokes flow is reversible, so the true migration is even in
@@ -16,10 +18,10 @@ Protocol of one quasi-steady point (``quasi_steady_velocity``):
    with se_fit the standard error of the slopes and |unsteady| half the difference between the
    slopes over the two halves of the window (residual transient / mesh-rotation wobble).
 
-WALLS: in this version the confining walls enter only through the undisturbed duct profile; the
-particle's disturbance flow is the free-space one (no wall correction yet, see ``WALLS``). The
-migration computed here is therefore the deformation-induced migration driven by the curvature
-of the duct flow, without the wall-induced (image) contribution.
+WALLS: by default the disturbance flow of the particle is corrected for the duct walls by the FEM
+Stokes solver (walls.DuctWallCorrection; lagged, recomputed every 5 steps from the exact node
+forces). ``walls="none"`` gives the free-space disturbance (walls only through the undisturbed
+profile): the deformation-induced migration driven by the curvature of the duct flow alone.
 """
 from __future__ import annotations
 
@@ -31,10 +33,35 @@ import numpy as np
 from .duct import SquareDuctFlow
 from .particle import ElasticParticle, simulate
 
-WALLS = "none (free-space disturbance; walls only through the undisturbed duct profile)"
+WALLS = "none (free-space disturbance; walls only through the undisturbed duct profile)"  # walls="none"
 
 RESOLUTIONS = {"coarse": 4, "medium": 5, "fine": 6, "xfine": 7}   # point shells of the ball mesh
-DEFAULTS = dict(resolution="medium", t_transient=1.0, t_window=1.0, dt=0.02)
+DEFAULTS = dict(resolution="coarse", t_transient=None, t_window=1.0, dt=0.02, walls="coarse")
+
+
+def default_transient(ca):
+    """Deformation transient before the measuring window: 0.8 + 10 Ca (H/ū). At Ca = 0.1 the
+    Taylor deformation peaks at t ~ 0.9 and the held particle's velocity settles to 1% by t ~ 1.8
+    (measured, docs/migration.md); smaller Ca relaxes faster."""
+    return 0.8 + 10.0 * ca
+# FEM wall-correction meshes (box length, cells); "coarse" h = 1/8, "medium" h = 1/12
+WALL_MESHES = {"coarse": (2.0, (16, 8, 8)), "medium": (2.0, (24, 12, 12)), "fine": (2.0, (32, 16, 16)),
+               "long": (4.0, (32, 8, 8))}
+_WALL_CACHE = {}
+
+
+def wall_correction(kind):
+    """Cached :class:`walls.DuctWallCorrection` for a key of ``WALL_MESHES`` (None: no walls)."""
+    if kind in (None, "none"):
+        return None
+    if kind not in WALL_MESHES:
+        raise ValueError(f"walls = {kind!r} is invalid; choose 'none' or one of {tuple(WALL_MESHES)}")
+    if kind not in _WALL_CACHE:
+        from .walls import DuctWallCorrection
+
+        length, cells = WALL_MESHES[kind]
+        _WALL_CACHE[kind] = DuctWallCorrection(length=length, cells=cells)
+    return _WALL_CACHE[kind]
 
 
 def available_distance(beta):
@@ -81,7 +108,7 @@ def _slope(t, y):
 def _one_run(particle, sign, y, z, t_transient, t_window, dt, x_start=None):
     flow = SquareDuctFlow(sign)
     x0 = particle.x_ref + np.array([0.0, y, z]) if x_start is None else x_start
-    run = simulate(particle, flow, x0, t_transient + t_window, dt, record_every=1)
+    run = simulate(particle, flow, x0, t_transient + t_window, dt, record_every=1, pin_lateral=True)
     w = run.t >= t_transient - 1e-12
     t, c = run.t[w], run.centroid[w]
     v, se = _slope(t, c)
@@ -100,16 +127,20 @@ def _one_run(particle, sign, y, z, t_transient, t_window, dt, x_start=None):
 
 def quasi_steady_velocity(beta, ca, y, z, resolution=None, t_transient=None, t_window=None, dt=None,
                           both_signs=True, bulk_ratio=20.0, blob_factor=0.25, x_start=None,
-                          return_runs=False):
+                          return_runs=False, walls=None):
     """Quasi-steady migration velocity at (y, z) (units: ū; lengths H). See module docstring."""
     beta, ca = check_inputs(beta, ca, y, z)
     o = dict(DEFAULTS)
     o.update({k: v for k, v in dict(resolution=resolution, t_transient=t_transient,
-                                    t_window=t_window, dt=dt).items() if v is not None})
+                                    t_window=t_window, dt=dt, walls=walls).items() if v is not None})
+    if o["t_transient"] is None:
+        o["t_transient"] = default_transient(ca)
+    walls = o["walls"]
     n_shells = _resolution(o["resolution"])
     t0 = time.perf_counter()
     particle = ElasticParticle(beta / 2.0, ca, n_shells=n_shells, bulk_ratio=bulk_ratio,
                                blob_factor=blob_factor)
+    particle.wall = wall_correction(walls)
     signs = (1.0, -1.0) if both_signs else (1.0,)
     runs = [_one_run(particle, s, y, z, o["t_transient"], o["t_window"], o["dt"], x_start)
             for s in signs]
@@ -131,10 +162,11 @@ def quasi_steady_velocity(beta, ca, y, z, resolution=None, t_transient=None, t_w
         orientation_deg=float(np.mean([r["orientation_deg"] for r in runs])),
         mean_position=[float(a) for a in np.mean([r["mean_position"] for r in runs], axis=0)[1:]],
         resolution=o["resolution"], n_nodes=particle.mesh.n_nodes, blob_sigma=particle.sigma,
-        dt=o["dt"], t_transient=o["t_transient"], t_window=o["t_window"],
+        dt=o["dt"], t_transient=o["t_transient"], t_window=o["t_window"], wall_mesh=str(walls),
         stages=int(max(max(r["run"].stages) for r in runs)),
         evaluations=int(sum(r["run"].evaluations for r in runs)),
-        walls=WALLS,
+        walls=WALLS if particle.wall is None else f"FEM wall correction ({walls}: box "
+              f"{particle.wall.length:g} x 1 x 1, cells {particle.wall.mesh.cells})",
         particle="Kelvin-Voigt neo-Hookean solid, interior viscosity = fluid viscosity, K/G = "
                  f"{bulk_ratio:g}",
     )
@@ -156,11 +188,11 @@ def run_point(params):
         raise ValueError(f"run_point params lack {missing}; required keys are beta, ca, y, z")
     return quasi_steady_velocity(p["beta"], p["ca"], p["y"], p["z"], resolution=p.get("resolution"),
                                  t_transient=p.get("t_transient"), t_window=p.get("t_window"),
-                                 dt=p.get("dt"))
+                                 dt=p.get("dt"), walls=p.get("walls"))
 
 
 def trajectory(beta, ca, start=0.9, y=None, z=None, end=0.01, resolution="coarse", step=0.15,
-               dt=None, t_relax=0.5, t_window=0.6, max_hops=80):
+               dt=None, t_relax=0.5, t_window=0.6, max_hops=80, walls=None):
     """Quasi-steady trajectory from a start point to ``end`` × available distance.
 
     Seed 003 observes that after the ~0.6 H/ū deformation transient the migration is
@@ -185,16 +217,18 @@ def trajectory(beta, ca, start=0.9, y=None, z=None, end=0.01, resolution="coarse
     particle_shape = None
     T, X, Y, Z, V, D = [0.0], [0.0], [float(y)], [float(z)], [], []
     reached = None
+    info = {}
+    geometry = ElasticParticle(beta / 2.0, ca, n_shells=_resolution(resolution))
 
     def measure(yy, zz, shape):
         xs = None if shape is None else shape + np.array([0.0, yy, zz])
         r = quasi_steady_velocity(beta, ca, yy, zz, resolution=resolution,
-                                  t_transient=(1.0 if shape is None else t_relax),
-                                  t_window=t_window, dt=dt, x_start=xs, return_runs=True)
+                                  t_transient=(None if shape is None else t_relax),
+                                  t_window=t_window, dt=dt, x_start=xs, return_runs=True,
+                                  walls=walls)
+        info["walls"] = r["walls"]
         run = r.pop("_runs")[0]["run"]
-        shp = run.x_final - run.x_final.mean(axis=0)
-        # a drift measured at the run's mean position is assigned to the start point (its offset is
-        # a few per cent of a hop)
+        shp = run.x_final - geometry.centroid(run.x_final)
         return np.array([r["u_axial"], r["v_y"], r["v_z"]]), r, shp
 
     ref = math.hypot(y, z)
@@ -220,7 +254,7 @@ def trajectory(beta, ca, start=0.9, y=None, z=None, end=0.01, resolution="coarse
                 reached = len(T) - 1
                 break
     out = dict(beta=beta, ca=ca, y=Y[0], z=Z[0], t=T, x=X, y_path=Y, z_path=Z, velocities=V,
-               deformation=D, resolution=resolution, walls=WALLS)
+               deformation=D, resolution=resolution, walls=info.get("walls"))
     if reached is not None:
         r_prev, r_now = math.hypot(Y[reached - 1], Z[reached - 1]), math.hypot(Y[reached], Z[reached])
         target = end * r_avail

@@ -220,17 +220,25 @@ class Run:
     wall_time_s: float = 0.0
 
 
-def simulate(particle, flow, x0, t_end, dt, record_every=1, rho_every=10, comoving=True):
+def simulate(particle, flow, x0, t_end, dt, record_every=1, rho_every=10, comoving=True,
+             wall_every=5, pin_lateral=False):
     """Integrate the node positions from ``x0`` (N, 3) for ``t_end`` with RKC2 steps of ``dt``.
 
     With ``comoving`` the axial (x) coordinate is re-centred after each step (a frame moving with
     the particle's axial velocity); the lab-frame axial position is kept in ``centroid[:, 0]``.
+    A wall correction ``particle.wall`` (walls.DuctWallCorrection) is recomputed from the current
+    forces every ``wall_every`` steps and held fixed in between (lagged coupling).
+    With ``pin_lateral`` the particle is moved back to its starting lateral centroid after every
+    step and the lateral displacement is accumulated instead (``centroid[:, 1:]`` is then the
+    virtual trajectory of a particle held at one cross-section point: the quasi-steady migration
+    velocity *at that point*).
     """
     t0 = time.perf_counter()
     n_steps = max(1, int(math.ceil(t_end / dt - 1e-9)))
     dt = t_end / n_steps
     x = np.array(x0, dtype=float)
-    offset = 0.0
+    offset = np.zeros(3)
+    target = particle.centroid(x)
     count = [0]
 
     def F(y):
@@ -243,7 +251,7 @@ def simulate(particle, flow, x0, t_end, dt, record_every=1, rho_every=10, comovi
         c = particle.centroid(x)
         d, major, _ = particle.shape(x)
         ts.append(t)
-        cs.append(c + np.array([offset, 0.0, 0.0]))
+        cs.append(c + offset)
         ds.append(d)
         ms.append(major)
 
@@ -251,6 +259,8 @@ def simulate(particle, flow, x0, t_end, dt, record_every=1, rho_every=10, comovi
     s = None
     vec = None
     for k in range(n_steps):
+        if particle.wall is not None and k % wall_every == 0:
+            particle.wall.update(x, particle.forces(x), particle.centroid(x), particle.sigma)
         if k % rho_every == 0:
             # the spectral radius changes as the mesh deforms and tank-treads (x2 over a run)
             rho, vec = particle.spectral_radius(x, flow, v0=vec, return_vector=True)
@@ -269,10 +279,15 @@ def simulate(particle, flow, x0, t_end, dt, record_every=1, rho_every=10, comovi
             raise RuntimeError(f"RKC step failed 4 times at t = {k * dt:.4g} (last s = {s})")
         x = x_new
         stages.append(s)
-        if comoving:
-            cx = particle.centroid(x)[0]
-            x[:, 0] -= cx
-            offset += cx
+        if comoving or pin_lateral:
+            c = particle.centroid(x)
+            shift = np.zeros(3)
+            if comoving:
+                shift[0] = c[0]
+            if pin_lateral:
+                shift[1:] = c[1:] - target[1:]
+            x -= shift
+            offset += shift
         if (k + 1) % record_every == 0 or k == n_steps - 1:
             record((k + 1) * dt)
     return Run(np.array(ts), np.array(cs), np.array(ds), np.array(ms), stages, rhos, x,
