@@ -81,8 +81,11 @@ def build_kinematics(params):
     return GearKinematics(**kw)
 
 
-def build_mesh(kin, resolution, cavity="none"):
-    """The FEM mesh of the pump channel at a resolution level (see RESOLUTIONS)."""
+def build_mesh(kin, resolution, cavity="none", cavity_radius=3.5 * UM, channel_height=6 * UM):
+    """The FEM mesh of the pump channel at a resolution level (see RESOLUTIONS).
+
+    Gear pump with ``cavity='figure8'``: mapped hexahedra of the lobed channel (gear_mesh.py), a straight
+    channel of height ``channel_height`` widened by two circles of radius ``cavity_radius``."""
     from fullmodels.fem.mesh import BoxMesh
 
     ch = kin.channel
@@ -90,7 +93,8 @@ def build_mesh(kin, resolution, cavity="none"):
     if cavity not in (None, "none"):
         from .gear_mesh import lobed_channel_mesh   # mapped hexahedra (gear pump cavity)
 
-        return lobed_channel_mesh(kin, h, cavity=cavity)
+        return lobed_channel_mesh(kin, h, cavity=cavity, channel_height=channel_height,
+                                  cavity_radius=cavity_radius)
     return BoxMesh(lengths=ch.lengths, cells=cells_for(ch.lengths, h, ch.periodic), periodic=ch.periodic,
                    origin=ch.origin)
 
@@ -135,7 +139,8 @@ def run_pump(params):
     resolution ('coarse'|'medium'|'fine'|'xfine'), phases (int >= 1), dipole (bool), wall_rule
     ('truncate'|'renormalise'), parasitic_x3 (peristaltic), height (peristaltic channel height, default
     6 µm), index_base (0: the paper's n = 0..5), cavity ('none'|'figure8', gear), gear_spacing,
-    gear_height, solver_tol, keep_field (bool: return the t = 0 nodal velocity under '_field').
+    gear_height (straight gear channel), gear_gap, gear_clearance, cavity_radius, channel_height
+    (figure-8 cavity), solver_tol, keep_field (bool: return the t = 0 nodal velocity under '_field').
     """
     t_wall = time.perf_counter()
     p = dict(params)
@@ -152,7 +157,8 @@ def run_pump(params):
     cavity = p.get("cavity", "none") if kin.design == "gear" else "none"
     tol = float(p.get("solver_tol", 1e-8))
 
-    mesh = build_mesh(kin, resolution, cavity=cavity)
+    mesh = build_mesh(kin, resolution, cavity=cavity, cavity_radius=float(p.get("cavity_radius", 3.5 * UM)),
+                      channel_height=float(p.get("channel_height", 6 * UM)))
     t_setup = time.perf_counter()
     solver = get_solver(mesh, viscosity, tol=tol)
     setup_s = time.perf_counter() - t_setup
@@ -247,6 +253,10 @@ def run_pump(params):
     else:
         rec["gear_spacing_m"] = kin.spacing
         rec["cavity"] = cavity
+        if cavity == "figure8":
+            rec["cavity_radius_m"] = float(p.get("cavity_radius", 3.5 * UM))
+            rec["channel_height_m"] = float(p.get("channel_height", 6 * UM))
+            rec["height_m"] = None   # the box height of the kinematics is not used with a cavity
     if field0 is not None:
         rec["_field"] = field0
         rec["_mesh"] = mesh
