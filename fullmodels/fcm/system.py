@@ -307,16 +307,23 @@ class FCMSystem:
         y[:, 6:11] = -np.einsum("kij,nij->nk", STRESSLET_BASIS, E)
         return y
 
-    def _stokes(self, st, m, x0):
+    def _stokes(self, st, m, x0, tol=None):
         load = st.spread(m[:, 0:3], self._dipoles(m))
-        sol = self.solver.solve(load=load, x0=x0)
+        sol = self.solver.solve(load=load, x0=x0) if tol is None else self.solver.solve(load=load, x0=x0, tol=tol)
         V, A = st.average(sol.velocity)
         return sol, self._generalized(V, A)
 
     # ------------------------------------------------------------------ core solve
     def _solve(self, x, known, m_known, y_target, background, warm_key):
         """Solve for the moments not in ``known`` (bool (N, 11)) so that their generalized
-        velocities equal ``y_target``; known moments are ``m_known``."""
+        velocities equal ``y_target``; known moments are ``m_known``.
+
+        Preconditioned CG on the unknown moments; the Stokes solves of the search directions use a
+        relaxed tolerance ``eta_k = 0.1 tol / res_k`` (clipped to [solver tol, 1e-4]; inexact
+        Krylov, van den Eshof & Sleijpen 2004), then one warm-started solve of the total load at the
+        solver's own tolerance makes the returned field consistent with the moments; if the residual
+        of that field exceeds ``tol`` CG restarts from it (at most 4 restarts).
+        """
         st = self.stencil(x)
         N = len(x)
         unk = ~known
@@ -328,11 +335,8 @@ class FCMSystem:
             x0 = self._last[2]
         elif np.any(unk):                                   # isolated-sphere guess
             m[unk] = (self._pre[None, :] * (y_target - y_bg))[unk]
+        base_tol = float(getattr(self.solver, "tol", 1e-8))
         its = solves = 0
-        sol, y = self._stokes(st, m, x0)
-        its += sol.iterations
-        solves += 1
-        u = sol.velocity.copy()
         pre = np.broadcast_to(self._pre, (N, 11))
         vs = np.broadcast_to(self._vscale, (N, 11))
 
@@ -340,10 +344,20 @@ class FCMSystem:
             return max(np.abs((yy + y_bg) * vs).max(), np.abs(y_target * vs)[unk].max(initial=0.0),
                        np.abs(m / pre * vs).max(), 1e-300)
 
-        r = np.where(unk, y_target - y - y_bg, 0.0)
-        res = np.abs(r * vs).max(initial=0.0) / scale(y)
         k = 0
-        if np.any(unk) and res > self.tol:
+        for restart in range(5):
+            sol, y = self._stokes(st, m, x0)
+            its += sol.iterations
+            solves += 1
+            r = np.where(unk, y_target - y - y_bg, 0.0)
+            res = np.abs(r * vs).max(initial=0.0) / scale(y)
+            if not np.any(unk) or res <= self.tol:
+                break
+            if restart == 4:
+                raise RuntimeError(f"FCM moment iteration: the residual of the final field {res:.3g} exceeds "
+                                   f"tol = {self.tol:g} after 4 restarts (Stokes solves too inexact?)")
+            u = sol.velocity.copy()
+            pres = sol.pressure.copy()
             z = pre * r
             p = z.copy()
             rz = float(np.sum(r * z))
@@ -351,7 +365,8 @@ class FCMSystem:
                 if k >= self.maxiter:
                     raise RuntimeError(f"FCM moment iteration did not converge in maxiter = {self.maxiter} "
                                        f"CG iterations (scaled residual {res:.3g} > tol = {self.tol:g})")
-                solp, w = self._stokes(st, np.where(unk, p, 0.0), None)
+                eta = min(max(base_tol, 0.1 * self.tol / max(res, 1e-300)), 1e-4)
+                solp, w = self._stokes(st, np.where(unk, p, 0.0), None, tol=eta)
                 its += solp.iterations
                 solves += 1
                 k += 1
@@ -363,6 +378,7 @@ class FCMSystem:
                 alpha = rz / pw
                 m = m + alpha * np.where(unk, p, 0.0)
                 u += alpha * solp.velocity
+                pres += alpha * solp.pressure
                 y = y + alpha * w          # generalized velocities of the accumulated field
                 r = r - alpha * w
                 res = np.abs(r * vs).max() / scale(y)
@@ -372,8 +388,8 @@ class FCMSystem:
                 rz_new = float(np.sum(r * z))
                 p = z + (rz_new / rz) * p
                 rz = rz_new
-            sol.velocity[...] = u
-        # generalized velocities recomputed from the final field (not the recurrence)
+            x0 = (u, pres)          # polish: total load at the solver tolerance, warm-started
+        u = sol.velocity
         V, A = st.average(u)
         y = self._generalized(V, A) + y_bg
         self._last = (warm_key, m.copy(), sol)

@@ -1,0 +1,27 @@
+"""The FCM verification cases at the fast level (same tolerances as `partrom verify`)."""
+import math
+
+import numpy as np
+import pytest
+
+from fullmodels.verification import run_cases
+
+
+@pytest.mark.parametrize("name", ["fcm-periodic-drag", "fcm-shear", "fcm-pair", "fcm-wall-mobility"])
+def test_case_passes_fast(name):
+    results = run_cases([name], "fast")
+    assert results
+    for r in results:
+        assert r.passed, (r.name, r.computed, r.reference, r.rel_error, r.tolerance)
+        assert r.source and r.tolerance > 0
+
+
+def test_slit_periodic_image_term_is_lateral_size_independent():
+    # the subtracted image term must make the result independent of the lateral period:
+    # Lxy = 2H and 3H agree after the correction (raw values differ by ~2%)
+    from fullmodels.verification.fcm_wall_mobility import compute
+
+    v2, i2 = compute("midplane", 2.0, 2.0, 0.9)
+    v3, i3 = compute("midplane", 2.0, 3.0, 0.9)
+    assert abs(i2["V_raw"] / i3["V_raw"] - 1) > 0.01
+    assert v2 == pytest.approx(v3, rel=2e-3)
