@@ -59,6 +59,25 @@ def _gauss_seidel(indptr, indices, data, dinv, x, b, forward):
             x[i, c] = s[c] * dinv[i]
 
 
+@numba.njit(cache=True)
+def _residual3(indptr, indices, data, x, b, r):
+    """r = b - A x on (n, 3) blocks (data may be float32; accumulation in float64)."""
+    n = x.shape[0]
+    for i in range(n):
+        s0 = b[i, 0]
+        s1 = b[i, 1]
+        s2 = b[i, 2]
+        for jj in range(indptr[i], indptr[i + 1]):
+            j = indices[jj]
+            a = data[jj]
+            s0 -= a * x[j, 0]
+            s1 -= a * x[j, 1]
+            s2 -= a * x[j, 2]
+        r[i, 0] = s0
+        r[i, 1] = s1
+        r[i, 2] = s2
+
+
 def _lattice_agg(shape, blocks):
     """Aggregate a lattice ``shape = (nx, ny, nz)`` (x fastest) in boxes of ``blocks`` nodes per axis."""
     ids, nagg = [], []
@@ -139,10 +158,11 @@ class BlockVCycle:
     aggregation operators, one per level, e.g. from :func:`lattice_aggregation`) the hierarchy is built
     here from those aggregates with pyamg's ``fit_candidates`` (constant near-null space) and Jacobi
     prolongation smoothing; otherwise by :func:`pyamg.smoothed_aggregation_solver` with ``max_coarse``
-    and ``sa_kwargs``.
+    and ``sa_kwargs``. ``single``: smooth with float32 copies of the level matrices (solution vectors
+    and accumulations stay float64).
     """
 
-    def __init__(self, K, aggregates=None, max_coarse=400, **sa_kwargs):
+    def __init__(self, K, aggregates=None, max_coarse=400, single=True, **sa_kwargs):
         K = sp.csr_matrix(K)
         self.n = K.shape[0]
         mats = []   # (A, P) per level
@@ -185,7 +205,11 @@ class BlockVCycle:
             d = A.diagonal()
             if np.any(d <= 0):
                 raise ValueError("BlockVCycle needs a matrix with a positive diagonal")
-            entry = {"A": A, "dinv": 1.0 / d, "indptr": A.indptr, "indices": A.indices}
+            # the smoother and residual of the cycle read a float32 copy of the level matrix: the
+            # kernels are memory bound and FGMRES tolerates the (fixed) perturbed preconditioner
+            dt = np.float32 if single else np.float64
+            entry = {"A": A, "dinv": 1.0 / d.astype(dt).astype(np.float64), "indptr": A.indptr,
+                     "indices": A.indices, "data": A.data.astype(dt)}
             if P is not None:
                 entry["P"] = P
                 entry["R"] = P.T.tocsr()
@@ -206,13 +230,21 @@ class BlockVCycle:
         if lvl == len(self.levels) - 1:
             return self.coarse_pinv @ b
         A = L["A"]
-        gs = _gauss_seidel3 if b.shape[1] == 3 else _gauss_seidel
+        data = L["data"]
         x = np.zeros_like(b)
-        gs(L["indptr"], L["indices"], A.data, L["dinv"], x, b, True)
-        r = b - A @ x
+        if b.shape[1] == 3:
+            _gauss_seidel3(L["indptr"], L["indices"], data, L["dinv"], x, b, True)
+            r = np.empty_like(b)
+            _residual3(L["indptr"], L["indices"], data, x, b, r)
+        else:
+            _gauss_seidel(L["indptr"], L["indices"], data, L["dinv"], x, b, True)
+            r = b - A @ x
         xc = self._cycle(lvl + 1, np.ascontiguousarray(L["R"] @ r))
         x += L["P"] @ xc
-        gs(L["indptr"], L["indices"], A.data, L["dinv"], x, b, False)
+        if b.shape[1] == 3:
+            _gauss_seidel3(L["indptr"], L["indices"], data, L["dinv"], x, b, False)
+        else:
+            _gauss_seidel(L["indptr"], L["indices"], data, L["dinv"], x, b, False)
         return x
 
     def __call__(self, b):

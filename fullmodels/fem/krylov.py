@@ -2,7 +2,8 @@
 
 Right preconditioning with a preconditioner that may change between iterations; the solution is
 updated with the preconditioned vectors ``Z`` rather than with ``M^{-1} V``. Orthogonalisation:
-classical Gram-Schmidt with one re-orthogonalisation (CGS2, BLAS-2 friendly). The convergence
+classical Gram-Schmidt (BLAS-2 friendly), repeated once when the norm drops below 0.7 of its
+value before the projection (Parlett, "The Symmetric Eigenvalue Problem", §6-9, "twice is enough"). The convergence
 test uses the Euclidean norm of the true residual relative to ``||b||``; the Arnoldi estimate is
 only used to stop a cycle, after which the true residual is recomputed.
 """
@@ -62,12 +63,15 @@ def fgmres(matvec, precond, b, x0=None, tol=1e-8, maxiter=200, restart=40, raise
             Z[j] = precond(V[j])
             w = matvec(Z[j])
             Vj = V[: j + 1]
+            w0 = np.linalg.norm(w)
             h = Vj @ w
             w -= Vj.T @ h
-            h2 = Vj @ w
-            w -= Vj.T @ h2
-            h += h2
             hn = np.linalg.norm(w)
+            if hn < 0.7 * w0:                      # "twice is enough" (Kahan-Parlett criterion)
+                h2 = Vj @ w
+                w -= Vj.T @ h2
+                h += h2
+                hn = np.linalg.norm(w)
             H[: j + 1, j] = h
             H[j + 1, j] = hn
             if hn > 0:

@@ -140,7 +140,7 @@ class StokesSolver:
         self.B = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
                                shape=(np_, 3 * nf))
         del rows, cols, vals
-        self.BT = self.B.T.tocsr()
+        self.BT = self.B.T      # CSC view sharing B's arrays: same matvec speed, no second copy
         self.node_weights = _asm.node_weights(mesh)
         self.schur_iterations = int(schur_iterations)
         if self.schur_iterations < 0:
