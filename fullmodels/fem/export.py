@@ -3,7 +3,9 @@
 Each Q2 element is written as 8 linear hexahedra on its 3x3x3 node lattice, so every nodal value
 is shown exactly (no triquadratic cell-type ordering to get wrong). Periodic meshes are unfolded:
 the identified last lattice plane is written again at ``origin + L`` with the values of the first.
-Pressure (Q1) is interpolated to the Q2 lattice (exact trilinear interpolation).
+Pressure (Q1) is interpolated to the Q2 lattice (exact trilinear interpolation in reference
+coordinates). A mapped mesh (``is_affine_uniform`` False with a ``mapping`` of reference to physical
+coordinates, e.g. :class:`fullmodels.pumps.gear_mesh.MappedBoxMesh`) is written at the mapped points.
 """
 from __future__ import annotations
 
@@ -29,9 +31,15 @@ def write_vtu(path, mesh, velocity=None, pressure=None, point_data=None):
     """
     import meshio
 
-    from .fields import evaluate_pressure
+    from . import q2 as _q2
 
-    shape, pts, node = _unfolded_lattice(mesh)
+    shape, ref, node = _unfolded_lattice(mesh)
+    pts = ref
+    if not getattr(mesh, "is_affine_uniform", True):
+        mapping = getattr(mesh, "mapping", None)
+        if mapping is None:
+            raise TypeError(f"write_vtu needs a box mesh or a mesh with a 'mapping'; got {type(mesh).__name__}")
+        pts = np.asarray(mapping(ref), dtype=float)
     Mx, My, Mz = shape
     i, j, k = np.meshgrid(np.arange(Mx - 1), np.arange(My - 1), np.arange(Mz - 1), indexing="ij")
     base = (i + Mx * (j + My * k)).ravel()
@@ -47,7 +55,9 @@ def write_vtu(path, mesh, velocity=None, pressure=None, point_data=None):
         p = np.asarray(pressure, dtype=float)
         if p.shape != (mesh.n_vertices,):
             raise ValueError(f"pressure must have shape {(mesh.n_vertices,)}, got {p.shape}")
-        data["pressure"] = evaluate_pressure(mesh, p, pts)
+        e, xi = mesh.locate_reference(ref)           # reference lattice: isoparametric Q1 values
+        psi, _ = _q2.q1_3d(xi)
+        data["pressure"] = np.einsum("ni,ni->n", psi, p[mesh.pressure_dofs[e]])
     for name, arr in (point_data or {}).items():
         a = np.asarray(arr)
         if a.shape[0] != mesh.n_nodes:

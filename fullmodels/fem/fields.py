@@ -73,6 +73,9 @@ def flux(mesh, u, position=None, axis=0, order=3):
     ``position`` defaults to the middle of the box. Integrated by ``order``-point Gauss rules on every
     cell of the section (order 3 is exact for Q2 fields).
     """
+    if not getattr(mesh, "is_affine_uniform", False):
+        raise TypeError(f"flux() integrates over a planar section of a box mesh; for {type(mesh).__name__} "
+                        "use the period-mean identity Q = (1/L_x) int u_x dV (volume_average) instead")
     axis = int(axis)
     if axis not in (0, 1, 2):
         raise ValueError(f"axis = {axis} is invalid; must be 0, 1 or 2")

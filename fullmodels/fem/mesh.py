@@ -272,12 +272,20 @@ class BoxMesh:
             box = [(self.origin[d], self.origin[d] + self.lengths[d]) for d in range(3)]
             raise ValueError(f"point {bad.tolist()} lies outside the mesh box {box} "
                              f"(periodic axes {self.periodic} wrap)")
-        x = self.wrap(x)
+        return self.locate_reference(x)
+
+    def locate_reference(self, points):
+        """Element and local coordinates of points given in *reference* (box) coordinates.
+
+        Pure lattice arithmetic (periodic wrap, clipping to the box); a mapped subclass keeps this
+        meaning while overriding :meth:`locate` for physical points.
+        """
+        x = BoxMesh.wrap(self, np.asarray(points, dtype=float).reshape(-1, 3))
         h = np.asarray(self.h)
         s = (x - np.asarray(self.origin)) / h
         ijk = np.floor(s).astype(np.int64)
         ijk = np.clip(ijk, 0, np.asarray(self.cells) - 1)
-        xi = s - ijk
+        xi = np.clip(s - ijk, 0.0, 1.0)
         return self.element_index(ijk), xi
 
     def basis_at(self, elements, xi):
