@@ -50,7 +50,10 @@ def call(args, fn, *a, **kw):
 
     from rom.errors import ExtrapolationWarning, OutOfDomain
 
-    with warnings.catch_warnings(record=True) as caught:
+    import numpy as np
+
+    with warnings.catch_warnings(record=True) as caught, \
+            np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
         warnings.simplefilter("always", ExtrapolationWarning)
         try:
             out = fn(*a, **kw)
@@ -68,6 +71,20 @@ def call(args, fn, *a, **kw):
         else:
             warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     return out
+
+
+def require_finite(what, *values):
+    """Exit 3 (out of domain) when an answer is not a finite number (e.g. far extrapolation)."""
+    for v in values:
+        if v is None:
+            continue
+        try:
+            ok = all(math.isfinite(float(x)) for x in (v if hasattr(v, "__len__") else [v]))
+        except (TypeError, ValueError):
+            ok = False
+        if not ok:
+            raise OutOfDomainError(f"{what} is not finite here (no focusing, or extrapolation "
+                                   f"too far from the validated domain)")
 
 
 def clean(x):

@@ -81,6 +81,7 @@ def _forward(args, art, beta, ca):
     import rom
 
     r = D.call(args, rom.focusing_length, beta, ca, artifact=art, extrapolate=args.extrapolate)
+    D.require_finite("L_focus", r.L_over_H, r.T_over_H_per_u)
     law = float(rom.focusing_length_law(beta, ca))
     return r, law
 

@@ -41,6 +41,7 @@ def run(args):
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     vy, vz = float(r.v_y), float(r.v_z)
+    D.require_finite("the migration velocity", vy, vz)
     plot = None
     if args.plot:
         plot = _plot(args.plot, art, beta, ca, y, z)

@@ -58,6 +58,7 @@ def run(args):
         raise UsageError(f"--width {args.width} must exceed the bead diameter 2a = {2 * a:.4g} m")
     r = D.call(args, rom.pump_flow_rate, args.design, W, a, f, height=h, viscosity=mu,
                artifact=art, extrapolate=args.extrapolate)
+    D.require_finite("the flow rate", r.Q_m3_per_s, r.efficiency, r.force_N)
     lines = [f"{args.design} pump, a = {D.fmt(a, 'm')}, f = {D.fmt(f, 'Hz')}, "
              f"W = {D.fmt(W, 'm')} (W/a = {r.width_over_a:.4g})"
              + ("  [efficiency-optimal width]" if args.optimize else ""),
