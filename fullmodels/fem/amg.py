@@ -162,7 +162,10 @@ class BlockVCycle:
     and accumulations stay float64).
     """
 
-    def __init__(self, K, aggregates=None, max_coarse=400, single=True, **sa_kwargs):
+    def __init__(self, K, aggregates=None, max_coarse=400, single=True, sweeps=1, **sa_kwargs):
+        self.sweeps = int(sweeps)
+        if self.sweeps < 1:
+            raise ValueError(f"sweeps = {sweeps!r} is invalid; must be an integer >= 1")
         K = sp.csr_matrix(K)
         self.n = K.shape[0]
         mats = []   # (A, P) per level
@@ -232,19 +235,18 @@ class BlockVCycle:
         A = L["A"]
         data = L["data"]
         x = np.zeros_like(b)
+        gs = _gauss_seidel3 if b.shape[1] == 3 else _gauss_seidel
+        for _ in range(self.sweeps):
+            gs(L["indptr"], L["indices"], data, L["dinv"], x, b, True)
         if b.shape[1] == 3:
-            _gauss_seidel3(L["indptr"], L["indices"], data, L["dinv"], x, b, True)
             r = np.empty_like(b)
             _residual3(L["indptr"], L["indices"], data, x, b, r)
         else:
-            _gauss_seidel(L["indptr"], L["indices"], data, L["dinv"], x, b, True)
             r = b - A @ x
         xc = self._cycle(lvl + 1, np.ascontiguousarray(L["R"] @ r))
         x += L["P"] @ xc
-        if b.shape[1] == 3:
-            _gauss_seidel3(L["indptr"], L["indices"], data, L["dinv"], x, b, False)
-        else:
-            _gauss_seidel(L["indptr"], L["indices"], data, L["dinv"], x, b, False)
+        for _ in range(self.sweeps):
+            gs(L["indptr"], L["indices"], data, L["dinv"], x, b, False)
         return x
 
     def __call__(self, b):

@@ -129,17 +129,32 @@ class StokesSolver:
             self.vertex_weights = _asm.vertex_weights(mesh)
         self.K = K
         # interleaved velocity ordering: unknown 3 j + c is component c of free node j
-        rows, cols, vals = [], [], []
-        for c, B in enumerate(Bd):
-            B = B.tocoo()
-            rows.append(B.row)
-            cols.append(3 * B.col.astype(np.int64) + c)
-            vals.append(B.data)
-        del Bd
         np_ = mesh.n_vertices
-        self.B = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                               shape=(np_, 3 * nf))
-        del rows, cols, vals
+        Bd = [sp.csr_matrix(B) for B in Bd]
+        for B in Bd:
+            B.sort_indices()
+        same = all(np.array_equal(B.indptr, Bd[0].indptr) and np.array_equal(B.indices, Bd[0].indices)
+                   for B in Bd[1:])
+        if same:    # tensor route: the three blocks share one pattern -> interleave without sorting
+            B0 = Bd[0]
+            idx_t = np.int32 if 3 * nf < 2**31 - 1 else np.int64
+            indices = (3 * B0.indices.astype(idx_t)[:, None] + np.arange(3, dtype=idx_t)[None, :]).ravel()
+            data = np.stack([B.data for B in Bd], axis=1).ravel()
+            indptr = (3 * B0.indptr).astype(idx_t)
+            del Bd
+            self.B = sp.csr_matrix((data, indices, indptr), shape=(np_, 3 * nf))
+            self.B.has_sorted_indices = True
+        else:
+            rows, cols, vals = [], [], []
+            for c, B in enumerate(Bd):
+                B = B.tocoo()
+                rows.append(B.row)
+                cols.append(3 * B.col.astype(np.int64) + c)
+                vals.append(B.data)
+            del Bd
+            self.B = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                                   shape=(np_, 3 * nf))
+            del rows, cols, vals
         self.BT = self.B.T      # CSC view sharing B's arrays: same matvec speed, no second copy
         self.node_weights = _asm.node_weights(mesh)
         self.schur_iterations = int(schur_iterations)
@@ -162,7 +177,10 @@ class StokesSolver:
                                                             max_coarse=kw.get("max_coarse", 400)))
         elif aggregation != "standard":
             raise ValueError(f"aggregation = {aggregation!r} is invalid; must be 'lattice' or 'standard'")
-        self.amg = BlockVCycle(K, **kw)
+        from threadpoolctl import threadpool_limits
+
+        with threadpool_limits(limits=1, user_api="blas"):   # BLAS threads only spin on 2 shared cores
+            self.amg = BlockVCycle(K, **kw)
         self.timings["amg_setup"] = time.perf_counter() - t0
         self.fully_periodic = all(mesh.periodic)
         self.n_unknowns = 3 * nf + np_
