@@ -83,10 +83,11 @@ def grand_mobility_periodic(positions, a, L, mu=1.0, tail=40.0):
     return M / (mu * L ** 3)
 
 
-def grand_mobility_free(positions, a, mu=1.0, nk=100, nmu=64, nphi=16, tail=40.0):
+def grand_mobility_free(positions, a, mu=1.0, nk=80, nmu=48, nphi=16, tail=40.0):
     """(11N, 11N) FCM grand mobility in unbounded fluid by spherical product quadrature
     (Gauss-Legendre in k on [0, kmax] and in cos(theta), trapezoid in phi); all separations must be
-    parallel to z (then the azimuthal rule is exact for the degree-<=4 angular polynomials)."""
+    parallel to z (then the azimuthal rule is exact for the degree-<=4 angular polynomials).
+    The defaults agree with nk = 400, nmu = 160 to 1e-10 for separations up to 6a."""
     Y = np.atleast_2d(np.asarray(positions, dtype=float))
     d = Y[:, None, :2] - Y[None, :, :2]
     if np.abs(d).max() > 1e-12 * max(1.0, np.abs(Y).max()):

@@ -83,8 +83,12 @@ def case(level):
 
     p = LEVEL[level]
     out = []
+    from fullmodels.fcm import FCMSystem
+
+    base = make_system((1.0,) * 3, (p["cells"],) * 3, (True,) * 3, p["a_over_L"], dipole=True, tol=1e-6)
     for dipole, tol, rs in ((True, TOL_DIPOLE, p["r"]), (False, TOL_MONOPOLE, p["r"][:1])):
-        fem = make_system((1.0,) * 3, (p["cells"],) * 3, (True,) * 3, p["a_over_L"], dipole=dipole, tol=1e-6)
+        mesh, solver, _, ts = base
+        fem = (mesh, solver, FCMSystem(solver, p["a_over_L"], dipole=dipole, tol=1e-6), ts)
         comp, ref, det = {}, {}, {}
         for r in rs:
             key = f"r/a={r}"

@@ -17,8 +17,10 @@ semi-infinite domain needs the far wall removed, which a finite box cannot do, a
 Periodic images in x, y: the doubly periodic slit differs from the laterally unbounded one by
 ``delta = 6 pi a (3/(2 A H^3)) <z(H-z)>^2`` (A = Lxy^2, ``<.>`` over the z-marginal of the monopole
 Gaussian) plus terms exponentially small in Lxy/H; derived in
-:func:`fullmodels.fcm.theory.slit_periodic_correction` and subtracted. ``Lxy >= 2H`` keeps the
-neglected terms below ~0.2% (checked in the tests by two lateral sizes).
+:func:`fullmodels.fcm.theory.slit_periodic_correction` and subtracted. Measured (midplane, l = 2a):
+the corrected value changes by 0.44% from Lxy = 2H to 2.5H, 0.08% from 2.5H to 3H and 0.015% from
+3H to 3.5H, i.e. the neglected terms decay like ~3 exp(-pi Lxy/H) (0.5% at 2H, 0.02% at 3H). The
+fast level uses Lxy = 2H for the quarter plane (H = 8a; ~0.5% image error left), full uses 3H.
 
 Expected accuracy and tolerance: FCM is approximate near walls -- the Gaussian envelopes reach
 beyond the particle surface (4 sigma1 = 2.26 a) and are cut by the wall (rule: ``truncate``, see
@@ -43,7 +45,7 @@ TOLERANCE = 3e-2
 LEVEL = {
     "fast": dict(sigma_over_h=0.9, cases=(("midplane", 2.0, 3.0), ("quarter", 2.0, 2.0))),
     "full": dict(sigma_over_h=1.35, cases=(("midplane", 2.0, 3.0), ("midplane", 3.0, 3.0), ("midplane", 4.0, 3.0),
-                                           ("quarter", 2.0, 2.0), ("quarter", 3.0, 2.0))),
+                                           ("quarter", 2.0, 3.0), ("quarter", 3.0, 3.0))),
 }
 
 

@@ -18,10 +18,11 @@ def test_case_passes_fast(name):
 
 def test_slit_periodic_image_term_is_lateral_size_independent():
     # the subtracted image term must make the result independent of the lateral period:
-    # Lxy = 2H and 3H agree after the correction (raw values differ by ~2%)
+    # Lxy = 2.5H and 3H agree after the correction to the exponentially small remainder
+    # (measured 0.08%; raw values differ by ~1.5%)
     from fullmodels.verification.fcm_wall_mobility import compute
 
-    v2, i2 = compute("midplane", 2.0, 2.0, 0.9)
+    v2, i2 = compute("midplane", 2.0, 2.5, 0.9)
     v3, i3 = compute("midplane", 2.0, 3.0, 0.9)
     assert abs(i2["V_raw"] / i3["V_raw"] - 1) > 0.01
-    assert v2 == pytest.approx(v3, rel=2e-3)
+    assert v2 == pytest.approx(v3, rel=1.5e-3)

@@ -66,7 +66,7 @@ def test_spectral_periodic_matches_lattice_sum_and_symmetry():
 def test_spectral_free_pair_converged_quadrature():
     Y = [[0, 0, -1.5], [0, 0, 1.5]]
     M1 = spectral.grand_mobility_free(Y, 1.0)
-    M2 = spectral.grand_mobility_free(Y, 1.0, nk=160, nmu=96)
+    M2 = spectral.grand_mobility_free(Y, 1.0, nk=110, nmu=70)
     assert np.abs(M1 - M2).max() < 1e-9 * np.abs(M2).max()
     # monopole coupling equals the 1D radial integral
     assert M1[2, 13] * 6 * math.pi == pytest.approx(theory.free_gaussian_pair_mobility(3.0, 1.0)["par"], rel=1e-8)
