@@ -59,12 +59,13 @@ class SurfaceModel:
         self.lb = tuple(float(v) for v in log_beta_range)
         self.lc = tuple(float(v) for v in log_ca_range)
         self.p, self.q = float(beta_exponent), float(ca_exponent)
-        self.deg = terms.max(axis=0) if len(terms) else np.zeros(4, int)
-        dense = np.zeros(tuple(int(x) + 1 for x in self.deg))
-        np.add.at(dense, tuple(terms.T), coef)
-        I, J, K, L = dense.shape
-        self._C = dense.reshape(I * J, K * L)  # rows (i, j), columns (k, l)
-        self._shape = (I, J, K, L)
+        self.deg = terms.max(axis=0) if len(terms) else np.array([1, 0, 0, 0])
+        nI, nJ = int(self.deg[0]) // 2 + 1, int(self.deg[1]) // 2 + 1
+        K, L = int(self.deg[2]) + 1, int(self.deg[3]) + 1
+        dense = np.zeros((nI, nJ, K, L))  # odd i = 2a + 1, even j = 2b
+        np.add.at(dense, (terms[:, 0] // 2, terms[:, 1] // 2, terms[:, 2], terms[:, 3]), coef)
+        self._dims = (nI, nJ, K, L)
+        self._C = dense.reshape(nI * nJ, K * L)
 
     @classmethod
     def from_artifact(cls, art):
@@ -72,36 +73,68 @@ class SurfaceModel:
         return cls(a["terms"], a["coef"], p["log_beta_range"], p["log_ca_range"],
                    p["beta_exponent"], p["ca_exponent"])
 
-    def param_matrix(self, beta, ca):
-        """A[n, i*J + j] = Σ_kl c_ijkl T_k(u_n) T_l(w_n) β_n^p Ca_n^q, for arrays beta, ca."""
-        I, J, K, L = self._shape
-        beta = np.atleast_1d(np.asarray(beta, dtype=float))
-        ca = np.atleast_1d(np.asarray(ca, dtype=float))
-        tu = cheb_vander(to_unit(np.log(beta), *self.lb), K - 1)
-        tw = cheb_vander(to_unit(np.log(ca), *self.lc), L - 1)
-        puw = (tu[:, :, None] * tw[:, None, :]).reshape(len(beta), K * L)
-        return (puw @ self._C.T) * (beta ** self.p * ca ** self.q)[:, None]
+    def _param_coefs(self, beta, ca):
+        """(nI*nJ, n): Σ_kl c_ijkl T_k(u) T_l(w) β^p Ca^q for 1-D arrays beta, ca."""
+        nI, nJ, K, L = self._dims
+        tu = cheb_rows(to_unit(np.log(beta), *self.lb), K - 1)
+        tw = cheb_rows(to_unit(np.log(ca), *self.lc), L - 1)
+        puw = (tu[:, None, :] * tw[None, :, :]).reshape(K * L, beta.size)
+        return (self._C @ puw) * (beta ** self.p * ca ** self.q)
 
-    def v_y(self, y, z, beta, ca):
-        """v_y at broadcastable (y, z, β, Ca_e) (no domain checks here)."""
+    def _eval(self, y, z, beta, ca, want_z):
         y, z, beta, ca = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (y, z, beta, ca)))
         shape = y.shape
         y, z, beta, ca = (v.ravel() for v in (y, z, beta, ca))
-        I, J, K, L = self._shape
-        d = available_distance(beta)
-        ts = cheb_vander(y / d, I - 1)
-        tt = cheb_vander(z / d, J - 1)
-        if beta.size > 1 and np.all(beta == beta[0]) and np.all(ca == ca[0]):
-            A = self.param_matrix(beta[:1], ca[:1]).reshape(I, J)  # one parameter point
-            out = np.einsum("ni,ij,nj->n", ts, A, tt, optimize=True)
-        else:
-            A = self.param_matrix(beta, ca).reshape(-1, I, J)
-            out = np.einsum("ni,nij,nj->n", ts, A, tt, optimize=True)
-        return out.reshape(shape)
+        n = y.size
+        nI, nJ, K, L = self._dims
+        deg = max(2 * nI - 1, 2 * (nJ - 1))
+        vy = np.empty(n)
+        vz = np.empty(n) if want_z else None
+        fixed = n > 1 and beta.min() == beta.max() and ca.min() == ca.max()
+        if fixed:
+            A = self._param_coefs(beta[:1], ca[:1]).reshape(nI, nJ)
+        for s0 in range(0, n, _CHUNK):
+            sl = slice(s0, s0 + _CHUNK)
+            d = 0.5 * (1.0 - beta[sl])
+            ts = cheb_rows(y[sl] / d, deg)
+            tt = cheb_rows(z[sl] / d, deg)
+            so, se = ts[1:2 * nI:2], ts[0:2 * nJ - 1:2]
+            to, te = tt[1:2 * nI:2], tt[0:2 * nJ - 1:2]
+            if fixed:
+                vy[sl] = np.sum(so * (A @ te), axis=0)
+                if want_z:
+                    vz[sl] = np.sum(to * (A @ se), axis=0)
+            else:
+                A3 = self._param_coefs(beta[sl], ca[sl]).reshape(nI, nJ, -1)
+                vy[sl] = np.sum(so * np.sum(A3 * te[None], axis=1), axis=0)
+                if want_z:
+                    vz[sl] = np.sum(to * np.sum(A3 * se[None], axis=1), axis=0)
+        return vy.reshape(shape), (vz.reshape(shape) if want_z else None)
+
+    def v_y(self, y, z, beta, ca):
+        """v_y at broadcastable (y, z, β, Ca_e) (no domain checks here)."""
+        return self._eval(y, z, beta, ca, False)[0]
 
     def velocity(self, y, z, beta, ca):
         """(v_y, v_z), with v_z(y, z) = v_y(z, y)."""
-        return self.v_y(y, z, beta, ca), self.v_y(z, y, beta, ca)
+        return self._eval(y, z, beta, ca, True)
+
+
+_CHUNK = 1 << 15
+
+
+def cheb_rows(x, deg):
+    """Chebyshev T_0..T_deg of a 1-D array as rows: shape (deg + 1, x.size)."""
+    x = np.asarray(x, dtype=float).ravel()
+    out = np.empty((deg + 1, x.size))
+    out[0] = 1.0
+    if deg >= 1:
+        out[1] = x
+    for k in range(2, deg + 1):
+        np.multiply(x, out[k - 1], out=out[k])
+        out[k] *= 2.0
+        out[k] -= out[k - 2]
+    return out
 
 
 def focusing_quadrature(v_y, beta, ca, nodes=48, start=START_FRACTION, stop=STOP_FRACTION):
@@ -196,11 +229,21 @@ def _focus_table(art, beta, ca):
     a, p = art.arrays, art.params
     terms = a["focus_terms"]
     K, L = (int(v) + 1 for v in terms.max(axis=0))
-    u = to_unit(np.log(beta), *p["focus_log_beta_range"])
-    w = to_unit(np.log(ca), *p["focus_log_ca_range"])
-    tu, tw = cheb_vander(u, K - 1), cheb_vander(w, L - 1)
-    basis = tu[..., terms[:, 0]] * tw[..., terms[:, 1]]
-    return np.exp(basis @ a["focus_coef_L"]), np.exp(basis @ a["focus_coef_T"])
+    CL = np.zeros((K, L))
+    CT = np.zeros((K, L))
+    CL[terms[:, 0], terms[:, 1]] = a["focus_coef_L"]
+    CT[terms[:, 0], terms[:, 1]] = a["focus_coef_T"]
+    beta, ca = np.broadcast_arrays(beta, ca)
+    shape = beta.shape
+    b, c = beta.ravel(), ca.ravel()
+    outL, outT = np.empty(b.size), np.empty(b.size)
+    for s0 in range(0, b.size, _CHUNK):
+        sl = slice(s0, s0 + _CHUNK)
+        tu = cheb_rows(to_unit(np.log(b[sl]), *p["focus_log_beta_range"]), K - 1)
+        tw = cheb_rows(to_unit(np.log(c[sl]), *p["focus_log_ca_range"]), L - 1)
+        outL[sl] = np.sum(tu * (CL @ tw), axis=0)
+        outT[sl] = np.sum(tu * (CT @ tw), axis=0)
+    return np.exp(outL).reshape(shape), np.exp(outT).reshape(shape)
 
 
 def focusing_length(beta, ca, artifact=None, extrapolate=False, method="auto"):
