@@ -255,13 +255,16 @@ class StokesSolver:
         return b
 
     # ------------------------------------------------------------------ solve
-    def solve(self, body_force=None, load=None, uniform_force=None, x0=None, tol=None, maxiter=None):
+    def solve(self, body_force=None, load=None, uniform_force=None, pressure_gradient=None, x0=None,
+              tol=None, maxiter=None):
         """Solve for one right-hand side; the pieces given are added.
 
         body_force : callable ``f(x) -> (N, 3)`` (N/m^3) or values ``(n_elements, 27, 3)`` at the
             quadrature points of ``mesh.element_quadrature()``.
         load : nodal load vector ``(n_nodes, 3)`` (N), e.g. an FCM spreading assembled by the caller.
         uniform_force : constant force density ``(fx, fy, fz)`` = minus a mean pressure gradient.
+        pressure_gradient : imposed mean pressure gradient ``(dp/dx, dp/dy, dp/dz)`` (Pa/m); same as
+            ``uniform_force = -pressure_gradient`` (the returned pressure is the periodic remainder).
         x0 : warm start, a previous :class:`StokesSolution` or ``(velocity, pressure)``.
         Returns a :class:`StokesSolution`; ``info`` holds ``iterations``, ``residual``, ``converged``,
         ``solve_time`` and, on a fully periodic mesh, ``removed_force_density``.
@@ -277,11 +280,13 @@ class StokesSolver:
             if not np.all(np.isfinite(load)):
                 raise ValueError("load contains non-finite values")
             b += load
-        if uniform_force is not None:
-            f = np.asarray(uniform_force, dtype=float).reshape(-1)
+        for name, val, sign in (("uniform_force", uniform_force, 1.0), ("pressure_gradient", pressure_gradient, -1.0)):
+            if val is None:
+                continue
+            f = np.asarray(val, dtype=float).reshape(-1)
             if f.shape != (3,) or not np.all(np.isfinite(f)):
-                raise ValueError(f"uniform_force must be 3 finite numbers, got {uniform_force!r}")
-            b += self.node_weights[:, None] * f[None, :]
+                raise ValueError(f"{name} must be 3 finite numbers, got {val!r}")
+            b += self.node_weights[:, None] * (sign * f)[None, :]
         info = {}
         if self.fully_periodic:
             dens = b.sum(axis=0) / mesh.volume

@@ -24,7 +24,7 @@ from . import register, result
 
 SOURCE = ("White, Viscous Fluid Flow, 3rd ed. (2006), §3-3.3, eqs. 3-48/3-49 "
           "(rectangular-duct Poiseuille series)")
-LEVEL_CELLS = {"fast": (4, 8, 16), "full": (8, 16, 32)}
+LEVEL_CELLS = {"fast": (4, 8, 16), "full": (8, 16, 32, 48)}
 TOLERANCE = 1e-5
 
 
@@ -84,7 +84,7 @@ def case(level):
         "Q_observed_order_pairwise": pQ, "Q_observed_order_fit": sQ,
         "ratio_observed_order_pairwise": pR, "ratio_observed_order_fit": sR,
         "iterations": [int(r[2]["iterations"]) for r in rows],
-        "note": "Q2 velocity; the flux functional converges at about h^3.5 (the 90-degree corners "
+        "note": "Q2 velocity; the flux functional converges at h^3.5 to h^3.8 (the 90-degree corners "
                 "limit the regularity), see tests/fullmodels/fem/test_fem_poiseuille.py",
     }
     return [result("duct-poiseuille",

@@ -69,6 +69,10 @@ def test_reuse_and_warm_start():
     warm = S.solve(body_force=g, x0=(s1.velocity, s1.pressure))
     assert warm.info["iterations"] < cold.info["iterations"]
     assert np.allclose(warm.velocity, cold.velocity, atol=1e-6 * np.abs(cold.velocity).max())
+    # a mean pressure gradient is minus a uniform force
+    a = S.solve(uniform_force=(2.0, 0.0, 0.0))
+    b = S.solve(pressure_gradient=(-2.0, 0.0, 0.0))
+    assert np.allclose(a.velocity, b.velocity, rtol=0, atol=1e-12)
     # linearity across repeated solves with one hierarchy
     s3 = S.solve(body_force=lambda x: 2.0 * f(x))
     assert np.allclose(s3.velocity, 2 * s1.velocity, atol=1e-6 * np.abs(s1.velocity).max())
@@ -106,6 +110,8 @@ def test_bad_solve_input():
         S.solve(load=np.zeros((3, 3)))
     with pytest.raises(ValueError, match="uniform_force"):
         S.solve(uniform_force=(1.0, 2.0))
+    with pytest.raises(ValueError, match="pressure_gradient"):
+        S.solve(pressure_gradient=(1.0, float("nan"), 0.0))
     with pytest.raises(ValueError, match="body_force"):
         S.solve(body_force=lambda x: np.zeros((1, 3)))
     with pytest.raises(ValueError, match="x0"):
