@@ -41,7 +41,7 @@ _cdre_funcs = [_jit(law.cdre_fn) for law in sorted(_drag.DRAG_LAWS.values(),
 (_c0, _c1, _c2, _c3, _c4, _c5, _c6, _c7) = _cdre_funcs
 
 
-@_jit
+@_jit_inline
 def cdre(law, re, p):
     """Cd*Re of drag law ``law`` (its ``law_id``), the registry functions compiled by numba."""
     if law == 0:
@@ -80,7 +80,7 @@ def _swirl(dx, dy, g, gp):
             2 * gp * dx * dy)
 
 
-@_jit
+@_jit_inline
 def field_eval(kind, fp, grid, x0, x1, x2):
     z = 0.0
     if kind == 0:
@@ -209,7 +209,7 @@ def _phi(z):
     return (1.0 - e) / z, (z - 1.0 + e) / (z * z), e
 
 
-@_jit
+@_jit_inline
 def flow_rates(kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu,
                x0, x1, x2, v0, v1, v2, w0, w1, w2, d, rho_p):
     """Explicit acceleration a, implicit rate B (translation), and the same for spin."""
@@ -239,13 +239,16 @@ def flow_rates(kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu,
         f0 -= mf * g[0]
         f1 -= mf * g[1]
         f2 -= mf * g[2]
-    # centrifugal acceleration of the frame  c = Om x (Om x x)
-    oc0 = Om[1] * x2 - Om[2] * x1
-    oc1 = Om[2] * x0 - Om[0] * x2
-    oc2 = Om[0] * x1 - Om[1] * x0
-    cen0 = Om[1] * oc2 - Om[2] * oc1
-    cen1 = Om[2] * oc0 - Om[0] * oc2
-    cen2 = Om[0] * oc1 - Om[1] * oc0
+    rot = Om[0] != 0.0 or Om[1] != 0.0 or Om[2] != 0.0
+    cen0 = cen1 = cen2 = 0.0
+    if rot:
+        # centrifugal acceleration of the frame  c = Om x (Om x x)
+        oc0 = Om[1] * x2 - Om[2] * x1
+        oc1 = Om[2] * x0 - Om[0] * x2
+        oc2 = Om[0] * x1 - Om[1] * x0
+        cen0 = Om[1] * oc2 - Om[2] * oc1
+        cen1 = Om[2] * oc0 - Om[0] * oc2
+        cen2 = Om[0] * oc1 - Om[1] * oc0
     aw0 = aw1 = aw2 = 0.0
     Bw = 0.0
     if flags & NEEDS_GRAD:
@@ -303,15 +306,17 @@ def flow_rates(kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu,
             aw0 = Bw * 0.5 * (j21 - j12)
             aw1 = Bw * 0.5 * (j02 - j20)
             aw2 = Bw * 0.5 * (j10 - j01)
-    # frame spin: d(omega_rel)/dt gets -Om x omega_rel
-    aw0 -= Om[1] * w2 - Om[2] * w1
-    aw1 -= Om[2] * w0 - Om[0] * w2
-    aw2 -= Om[0] * w1 - Om[1] * w0
-    # rotating frame: -2 Om x v - Om x (Om x x)
-    a0 = f0 / me - 2 * (Om[1] * v2 - Om[2] * v1) - cen0
-    a1 = f1 / me - 2 * (Om[2] * v0 - Om[0] * v2) - cen1
-    a2 = f2 / me - 2 * (Om[0] * v1 - Om[1] * v0) - cen2
-    return True, a0, a1, a2, Sp / me, aw0, aw1, aw2, Bw, Re
+    ime = 1.0 / me
+    if rot:
+        # frame spin: d(omega_rel)/dt gets -Om x omega_rel
+        aw0 -= Om[1] * w2 - Om[2] * w1
+        aw1 -= Om[2] * w0 - Om[0] * w2
+        aw2 -= Om[0] * w1 - Om[1] * w0
+        # rotating frame: -2 Om x v - Om x (Om x x)
+        return (True, f0 * ime - 2 * (Om[1] * v2 - Om[2] * v1) - cen0,
+                f1 * ime - 2 * (Om[2] * v0 - Om[0] * v2) - cen1,
+                f2 * ime - 2 * (Om[0] * v1 - Om[1] * v0) - cen2, Sp * ime, aw0, aw1, aw2, Bw, Re)
+    return True, f0 * ime, f1 * ime, f2 * ime, Sp * ime, aw0, aw1, aw2, Bw, Re
 
 
 # ------------------------------------------------------------------------------------------
@@ -567,28 +572,36 @@ def _wall_contacts(i, x, v, w, d, m, Ep, nup, wt, wp, wm, tris, spr, incont, cla
 @_jit
 def _flow_step(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, d, rho_p,
                midpoint):
-    """Exponential (OpenFOAM 'analytical') or exponential-midpoint flow step of particle i."""
-    r = flow_rates(kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, x[i, 0], x[i, 1],
-                   x[i, 2], v[i, 0], v[i, 1], v[i, 2], w[i, 0], w[i, 1], w[i, 2], d, rho_p)
-    if not r[0]:
-        return False, 0.0
-    if midpoint:
-        hh = 0.5 * h
-        p1, p2, e = _phi(r[4] * hh)
-        xm0 = x[i, 0] + hh * (v[i, 0] * p1 + r[1] * hh * p2)
-        xm1 = x[i, 1] + hh * (v[i, 1] * p1 + r[2] * hh * p2)
-        xm2 = x[i, 2] + hh * (v[i, 2] * p1 + r[3] * hh * p2)
-        vm0 = v[i, 0] * e + r[1] * hh * p1
-        vm1 = v[i, 1] * e + r[2] * hh * p1
-        vm2 = v[i, 2] * e + r[3] * hh * p1
-        p1, p2, e = _phi(r[8] * hh)
-        wm0 = w[i, 0] * e + r[5] * hh * p1
-        wm1 = w[i, 1] * e + r[6] * hh * p1
-        wm2 = w[i, 2] * e + r[7] * hh * p1
-        rm = flow_rates(kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, xm0, xm1, xm2,
-                        vm0, vm1, vm2, wm0, wm1, wm2, d, rho_p)
-        if rm[0]:
-            r = rm
+    """Exponential (OpenFOAM 'analytical') or exponential-midpoint flow step of particle i.
+    (One call site of flow_rates, so that its inlined body is compiled once.)"""
+    e0, e1, e2 = x[i, 0], x[i, 1], x[i, 2]
+    u0, u1, u2 = v[i, 0], v[i, 1], v[i, 2]
+    o0, o1, o2 = w[i, 0], w[i, 1], w[i, 2]
+    nst = 2 if midpoint else 1
+    r = (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    r0 = r
+    for st in range(nst):
+        r = flow_rates(kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, e0, e1, e2,
+                       u0, u1, u2, o0, o1, o2, d, rho_p)
+        if not r[0]:
+            if st == 0:
+                return False, 0.0
+            r = r0          # midpoint outside the field: fall back to the start-of-step rates
+            break
+        if st == 0 and nst == 2:
+            r0 = r
+            hh = 0.5 * h
+            p1, p2, e = _phi(r[4] * hh)
+            e0 = x[i, 0] + hh * (v[i, 0] * p1 + r[1] * hh * p2)
+            e1 = x[i, 1] + hh * (v[i, 1] * p1 + r[2] * hh * p2)
+            e2 = x[i, 2] + hh * (v[i, 2] * p1 + r[3] * hh * p2)
+            u0 = v[i, 0] * e + r[1] * hh * p1
+            u1 = v[i, 1] * e + r[2] * hh * p1
+            u2 = v[i, 2] * e + r[3] * hh * p1
+            p1, p2, e = _phi(r[8] * hh)
+            o0 = w[i, 0] * e + r[5] * hh * p1
+            o1 = w[i, 1] * e + r[6] * hh * p1
+            o2 = w[i, 2] * e + r[7] * hh * p1
     a0, a1, a2, B, aw0, aw1, aw2, Bw, Re = r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], r[9]
     p1, p2, e = _phi(B * h)
     x[i, 0] += h * (v[i, 0] * p1 + a0 * h * p2)
@@ -597,10 +610,11 @@ def _flow_step(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f,
     v[i, 0] = v[i, 0] * e + a0 * h * p1
     v[i, 1] = v[i, 1] * e + a1 * h * p1
     v[i, 2] = v[i, 2] * e + a2 * h * p1
-    p1, p2, e = _phi(Bw * h)
-    w[i, 0] = w[i, 0] * e + aw0 * h * p1
-    w[i, 1] = w[i, 1] * e + aw1 * h * p1
-    w[i, 2] = w[i, 2] * e + aw2 * h * p1
+    if Bw != 0.0 or aw0 != 0.0 or aw1 != 0.0 or aw2 != 0.0:
+        p1, p2, e = _phi(Bw * h)
+        w[i, 0] = w[i, 0] * e + aw0 * h * p1
+        w[i, 1] = w[i, 1] * e + aw1 * h * p1
+        w[i, 2] = w[i, 2] * e + aw2 * h * p1
     return True, Re
 
 
@@ -643,6 +657,86 @@ def _substeps(i, ns, h, t, x, v, w, d, rho_p, Ep, nup, m, me, I, kind, fp, grid,
     return False
 
 
+@_jit
+def _advance_particle(i, nsolid, x, v, w, d, rho_p, Ep, nup, active,
+                      kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
+                      wt, wp, wm, tris, clamp, dt, nsteps, nsub, reach_factor, t0,
+                      record_every, rec_x, rec_v, spr, incont, Fc, Tc,
+                      log, nlog, peakF, exit_id, exit_t, re_max, nsubsteps):
+    """All flow steps of particle i (serial; called in parallel over particles)."""
+    if not active[i]:
+        return
+    nw = wt.shape[0]
+    R = 0.5 * d[i]
+    m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
+    cv = cvm if (flags & 2) else 0.0
+    me = m + cv * rho_f * math.pi * d[i] ** 3 / 6.0
+    I = 0.1 * m * d[i] * d[i]
+    cnt = 0
+    for step in range(nsteps):
+        t = t0 + step * dt
+        # within reach of a (non-outlet) wall at the start (gap < path bound over the step)?
+        near = False
+        gone = False
+        if nsolid > 0:
+            sp = math.sqrt(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2)
+            reach = reach_factor * sp * dt + 1e-3 * R
+            for k in range(nw):
+                if wt[k] != W_OUTLET:
+                    if wall_gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)[0] < reach:
+                        near = True
+                        break
+        if not near:
+            # one flow step; redone with sub-steps if it ends in contact
+            xs0, xs1, xs2 = x[i, 0], x[i, 1], x[i, 2]
+            vs0, vs1, vs2 = v[i, 0], v[i, 1], v[i, 2]
+            ws0, ws1, ws2 = w[i, 0], w[i, 1], w[i, 2]
+            ok, Re = _flow_step(i, x, v, w, dt, kind, fp, grid, law, dp, flags, cvm, g, Om,
+                                rho_f, mu, d[i], rho_p[i], midpoint)
+            ex = -1
+            if ok:
+                for k in range(nw):
+                    gk = wall_gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)[0]
+                    if wt[k] == W_OUTLET:
+                        if gk + R < 0.0 and ex < 0:
+                            ex = k
+                    elif gk < 0.0:
+                        near = True
+            if near:
+                x[i, 0], x[i, 1], x[i, 2] = xs0, xs1, xs2
+                v[i, 0], v[i, 1], v[i, 2] = vs0, vs1, vs2
+                w[i, 0], w[i, 1], w[i, 2] = ws0, ws1, ws2
+            else:
+                nsubsteps[i] += 1
+                if not ok:
+                    exit_id[i] = EXIT_FIELD
+                    exit_t[i] = t + dt
+                    gone = True
+                elif ex >= 0:
+                    exit_id[i] = ex
+                    exit_t[i] = t + dt
+                    gone = True
+                elif Re > re_max[i]:
+                    re_max[i] = Re
+        if near:
+            ns = nsub[i]
+            gone = _substeps(i, ns, dt / ns, t, x, v, w, d, rho_p, Ep, nup, m, me, I,
+                             kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
+                             wt, wp, wm, tris, clamp, spr, incont, Fc, Tc, log, nlog, peakF,
+                             exit_id, exit_t, re_max)
+            nsubsteps[i] += ns
+        if gone:
+            active[i] = False
+            break
+        cnt += 1
+        if cnt == record_every:
+            cnt = 0
+            r = (step + 1) // record_every
+            for c in range(3):
+                rec_x[r, i, c] = x[i, c]
+                rec_v[r, i, c] = v[i, c]
+
+
 @numba.njit(cache=True, parallel=True)
 def track_independent(x, v, w, d, rho_p, Ep, nup, active,
                       kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
@@ -658,70 +752,8 @@ def track_independent(x, v, w, d, rho_p, Ep, nup, active,
         if wt[k] != W_OUTLET:
             nsolid += 1
     for i in numba.prange(n):
-        if not active[i]:
-            continue
-        R = 0.5 * d[i]
-        m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
-        cv = cvm if (flags & 2) else 0.0
-        me = m + cv * rho_f * math.pi * d[i] ** 3 / 6.0
-        I = 0.1 * m * d[i] * d[i]
-        for step in range(nsteps):
-            t = t0 + step * dt
-            # within reach of a (non-outlet) wall at the start (gap < path bound over the step)?
-            near = False
-            gone = False
-            if nsolid > 0:
-                sp = math.sqrt(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2)
-                reach = reach_factor * sp * dt + 1e-3 * R
-                for k in range(nw):
-                    if wt[k] != W_OUTLET:
-                        if wall_gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)[0] < reach:
-                            near = True
-                            break
-            if not near:
-                # one flow step; redone with sub-steps if it ends in contact
-                xs0, xs1, xs2 = x[i, 0], x[i, 1], x[i, 2]
-                vs0, vs1, vs2 = v[i, 0], v[i, 1], v[i, 2]
-                ws0, ws1, ws2 = w[i, 0], w[i, 1], w[i, 2]
-                ok, Re = _flow_step(i, x, v, w, dt, kind, fp, grid, law, dp, flags, cvm, g, Om,
-                                    rho_f, mu, d[i], rho_p[i], midpoint)
-                ex = -1
-                if ok:
-                    for k in range(nw):
-                        gk = wall_gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)[0]
-                        if wt[k] == W_OUTLET:
-                            if gk + R < 0.0 and ex < 0:
-                                ex = k
-                        elif gk < 0.0:
-                            near = True
-                if near:
-                    x[i, 0], x[i, 1], x[i, 2] = xs0, xs1, xs2
-                    v[i, 0], v[i, 1], v[i, 2] = vs0, vs1, vs2
-                    w[i, 0], w[i, 1], w[i, 2] = ws0, ws1, ws2
-                else:
-                    nsubsteps[i] += 1
-                    if not ok:
-                        exit_id[i] = EXIT_FIELD
-                        exit_t[i] = t + dt
-                        gone = True
-                    elif ex >= 0:
-                        exit_id[i] = ex
-                        exit_t[i] = t + dt
-                        gone = True
-                    elif Re > re_max[i]:
-                        re_max[i] = Re
-            if near:
-                ns = nsub[i]
-                gone = _substeps(i, ns, dt / ns, t, x, v, w, d, rho_p, Ep, nup, m, me, I,
-                                 kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
-                                 wt, wp, wm, tris, clamp, spr, incont, Fc, Tc, log, nlog, peakF,
-                                 exit_id, exit_t, re_max)
-                nsubsteps[i] += ns
-            if gone:
-                active[i] = False
-                break
-            if record_every > 0 and (step + 1) % record_every == 0:
-                r = (step + 1) // record_every
-                for c in range(3):
-                    rec_x[r, i, c] = x[i, c]
-                    rec_v[r, i, c] = v[i, c]
+        _advance_particle(i, nsolid, x, v, w, d, rho_p, Ep, nup, active,
+                          kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
+                          wt, wp, wm, tris, clamp, dt, nsteps, nsub, reach_factor, t0,
+                          record_every, rec_x, rec_v, spr, incont, Fc, Tc,
+                          log, nlog, peakF, exit_id, exit_t, re_max, nsubsteps)

@@ -216,7 +216,7 @@ def contact_time_step(particles, fraction):
 def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, sphericity=1.0,
           forces=_forces.DEFAULT_FORCES, gravity=(0.0, 0.0, -9.81), frame_omega=(0.0, 0.0, 0.0),
           cvm=0.5, walls=(), record_every=1, scheme="analytic", contact_fraction=0.18,
-          clamp_normal=True, restitution_mode="input", reach_factor=2.0, max_impacts=32,
+          clamp_normal=True, restitution_mode="input", reach_factor=2.0, max_impacts=8,
           max_substeps=200000, threads=None, check_re_range=False):
     """Track ``particles`` through field ``fld`` for ``t_end`` seconds with flow step ``dt``.
 

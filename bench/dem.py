@@ -1,0 +1,182 @@
+"""Throughput of the one-way DEM tracker: particle-steps per second, numba vs a numpy baseline.
+
+Cases (all with Schiller–Naumann drag, gravity and buoyancy, exponential drag update, 1 mm rubber
+in water, dt = 1 ms):
+
+- ``analytic``: solid-body rotation evaluated analytically;
+- ``gridded``: the same field sampled on a 65^3 grid, trilinear interpolation;
+- ``walls``: analytic field inside a closed box of 6 planes (Hertz–Mindlin contacts, sub-steps
+  at 18 % of the Rayleigh step while in reach of a wall). Throughput counts flow steps; the
+  sub-steps taken are reported as well.
+
+The numpy baseline is the same flow step vectorised over particles in numpy (field, Re, Cd·Re,
+exponential update; for ``walls`` also the 6 plane gaps and a Hertz normal force on the particles in
+contact, *without* sub-stepping, so the baseline is cheaper than the real contact step). Targets
+(../shared/SPEC.md, issue 5): >= 2e7 particle-steps/s per core analytic, >= 5e6 trilinear, >= 10x
+numpy. Run: ``python bench/dem.py [--quick]``. The machine may be shared: timings are the best of
+``--repeat`` runs and numba is timed at 1 thread (per core) and at all threads.
+"""
+import argparse
+import math
+import os
+import time
+
+os.environ.setdefault("NUMBA_THREADING_LAYER", "workqueue")
+
+import numpy as np  # noqa: E402
+
+from fullmodels.dem import contacts as C  # noqa: E402
+from fullmodels.dem import fields, tracking  # noqa: E402
+
+RHO_F, MU = tracking.WATER.rho, tracking.WATER.mu
+D, RHO_P, DT, OMEGA = 1e-3, 1400.0, 1e-3, 20.0
+G = np.array([0.0, 0.0, -9.81])
+BOX = 0.05
+
+
+def make_particles(n, seed=0):
+    rng = np.random.default_rng(seed)
+    x = rng.uniform(-0.8 * BOX, 0.8 * BOX, (n, 3))
+    return tracking.Particles.create(x, D, RHO_P)
+
+
+def box_walls():
+    cc = C.WallContact(C.MATERIALS["steel-seed001"], 0.48, 0.16, 0.01)
+    walls = []
+    for k in range(3):
+        for s in (-1, 1):
+            p = np.zeros(3)
+            p[k] = s * BOX
+            nrm = np.zeros(3)
+            nrm[k] = -s
+            walls.append(C.Plane(tuple(p), tuple(nrm), f"w{k}{s}", cc))
+    return walls
+
+
+# ------------------------------------------------------------------------------ numpy baseline
+def np_sn_cdre(re):
+    return np.where(re <= 1000.0, 24.0 * (1.0 + 0.15 * re ** 0.687), 0.44 * re)
+
+
+def np_trilinear_u(f, x):
+    o = np.asarray(f.origin)
+    h = np.asarray(f.spacing)
+    n = np.asarray(f.shape)
+    t = (x - o) / h
+    i = np.clip(np.floor(t).astype(np.int64), 0, n - 2)
+    t = t - i
+    V = f.values
+    u = np.zeros_like(x)
+    for a in (0, 1):
+        wa = t[:, 0] if a else 1 - t[:, 0]
+        for b in (0, 1):
+            wb = t[:, 1] if b else 1 - t[:, 1]
+            for c in (0, 1):
+                wc = t[:, 2] if c else 1 - t[:, 2]
+                u += (wa * wb * wc)[:, None] * V[i[:, 0] + a, i[:, 1] + b, i[:, 2] + c]
+    return u
+
+
+def np_step(x, v, field, dt, walls=False):
+    if field is None:
+        u = np.empty_like(x)
+        u[:, 0] = -OMEGA * x[:, 1]
+        u[:, 1] = OMEGA * x[:, 0]
+        u[:, 2] = 0.0
+    else:
+        u = np_trilinear_u(field, x)
+    vol = math.pi * D ** 3 / 6
+    m = RHO_P * vol
+    mf = RHO_F * vol
+    s = u - v
+    re = RHO_F * np.sqrt(np.einsum("ij,ij->i", s, s)) * D / MU
+    Sp = 3 * math.pi * MU * D * np_sn_cdre(re) / 24
+    B = Sp / m
+    a = (Sp[:, None] * u + (m - mf) * G) / m
+    z = B * dt
+    e = np.exp(-z)
+    p1 = (1 - e) / z
+    p2 = (z - 1 + e) / (z * z)
+    x += dt * (v * p1[:, None] + a * dt * p2[:, None])
+    v *= e[:, None]
+    v += a * dt * p1[:, None]
+    if walls:
+        R = D / 2
+        E = C.MATERIALS["rubber-seed001"]
+        Es = 1 / ((1 - E.nu ** 2) / E.E)
+        for k in range(3):
+            for sgn in (-1, 1):
+                gap = BOX - sgn * x[:, k] - R
+                hit = gap < 0
+                if hit.any():
+                    dl = -gap[hit]
+                    F = 4 / 3 * Es * np.sqrt(R) * dl ** 1.5
+                    v[hit, k] -= sgn * F / m * dt
+    return x, v
+
+
+def time_numpy(n, field, steps, walls=False):
+    p = make_particles(n)
+    x, v = p.x.copy(), p.v.copy()
+    np_step(x, v, field, DT, walls)
+    t = time.perf_counter()
+    for _ in range(steps):
+        np_step(x, v, field, DT, walls)
+    return n * steps / (time.perf_counter() - t)
+
+
+def time_numba(n, field, steps, walls, threads, repeat):
+    p = make_particles(n)
+    fld = fields.SolidBodyRotation(OMEGA) if field is None else field
+    kw = dict(dt=DT, t_end=steps * DT, drag="schiller-naumann", record_every=steps,
+              walls=box_walls() if walls else (), max_impacts=1, threads=threads)
+    best, sub = 0.0, 0.0
+    for _ in range(repeat):
+        t = time.perf_counter()
+        res = tracking.track(fld, tracking.WATER, p, **kw)
+        el = time.perf_counter() - t
+        best = max(best, n * steps / el)
+        sub = float(res.substeps.sum()) / (n * steps)
+    return best, sub
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="1e4 and 1e5 particles, fewer steps")
+    ap.add_argument("--repeat", type=int, default=2)
+    args = ap.parse_args(argv)
+    import numba
+
+    sizes = (10_000, 100_000) if args.quick else (10_000, 1_000_000)
+    grid = fields.Gridded.sample(fields.SolidBodyRotation(OMEGA), (-BOX,) * 3, (BOX,) * 3,
+                                 (65, 65, 65))
+    nthreads = numba.config.NUMBA_NUM_THREADS
+    # warm-up (compile / load the cache) outside the timings
+    for fld in (None, grid):
+        time_numba(100, fld, 2, False, 1, 1)
+    time_numba(100, None, 2, True, 1, 1)
+    print(f"numba {numba.__version__}, threading layer {numba.config.THREADING_LAYER}, "
+          f"{nthreads} threads available; dt = {DT} s, 1 mm rubber in water")
+    print(f"{'case':10s} {'n':>9s} {'numpy /s':>10s} {'numba 1 thr':>12s} {'numba all':>11s} "
+          f"{'x numpy':>8s} {'target/core':>11s} {'sub/step':>8s}")
+    rows = []
+    for case, fld, walls, target in (("analytic", None, False, 2e7), ("gridded", grid, False, 5e6),
+                                     ("walls", None, True, None)):
+        for n in sizes:
+            steps = max(5, int(2e7 // n)) if not args.quick else max(5, int(2e6 // n))
+            if walls:
+                steps = max(5, steps // 4)
+            nps = time_numpy(n, fld, max(2, steps // 10), walls)
+            one, sub = time_numba(n, fld, steps, walls, 1, args.repeat)
+            allt, _ = time_numba(n, fld, steps, walls, nthreads, args.repeat)
+            ok = "" if target is None else ("PASS" if one >= target else "FAIL")
+            ratio = one / nps
+            print(f"{case:10s} {n:9d} {nps:10.3g} {one:12.3g} {allt:11.3g} {ratio:8.1f} "
+                  f"{'' if target is None else f'{target:.0e}':>7s} {ok:4s} {sub:8.2f}"
+                  f"  {'PASS' if ratio >= 10 else 'FAIL'} (>= 10x numpy)")
+            rows.append((case, n, nps, one, allt, sub))
+    return rows
+
+
+if __name__ == "__main__":
+    main()
