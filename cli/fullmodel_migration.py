@@ -13,14 +13,19 @@ neo-Hookean ball coupled to the flow by Gaussian-regularised Stokeslets (a Kelvi
 interior viscosity equals the fluid's). Point mode: quasi-steady migration velocity (mean of the
 +Q and -Q runs) at (y, z) after the deformation transient. Trajectory mode: quasi-steady
 trajectory from the diagonal start point to 1% of the available distance and the focusing length.
-LIMITATION: no wall correction of the disturbance flow yet (walls enter through the undisturbed
-duct profile only); see docs/migration.md."""
+The duct walls correct the particle's disturbance through an FEM Stokes solve (--walls; 'none'
+keeps only the undisturbed duct profile). Trajectory mode integrates the quasi-steady velocities
+measured at 7 points of the diagonal (a diagonal start stays on the diagonal by symmetry).
+See docs/migration.md for the checks and limitations."""
 _EPILOG = """examples:
   partrom fullmodel migration --beta 0.3 --ca 0.1 --y 0.2 --z 0.1 --json
-      # v_y ~ -8.8e-3 u_mean, v_z ~ -2.4e-3 u_mean (towards the axis), Taylor deformation ~0.32;
-      # ~10 s at the default 'medium' particle mesh (598 nodes)
+      # v_y ~ -2.4e-2 u_mean, v_z ~ -0.8e-2 u_mean (towards the axis), Taylor deformation ~0.36;
+      # ~30-60 s on 2 cores (coarse particle mesh of 305 nodes, FEM wall mesh h = H/8)
+  partrom fullmodel migration --beta 0.3 --ca 0.1 --y 0.2 --z 0.1 --walls none
+      # the same without the wall correction of the disturbance (curvature-driven part only)
   partrom fullmodel migration --beta 0.3 --ca 0.1 --trajectory --start 0.9 --json
-      # L_focus_over_H: axial distance (in H) from 90% to 1% of the available diagonal distance"""
+      # L_focus_over_H: axial distance (in H) from 90% to 1% of the available diagonal distance
+      # (seed 003 eq. 15 fits 0.29/(beta^3 Ca) = 107 here); a few minutes"""
 
 SUBCOMMANDS = {"migration": (_HELP, _DESCRIPTION, _EPILOG)}
 
@@ -34,9 +39,11 @@ def add_args(name, p):
                    help="quasi-steady trajectory from the diagonal start point")
     p.add_argument("--start", type=float, default=0.9,
                    help="trajectory start as a fraction of the available distance (default 0.9)")
-    p.add_argument("--resolution", choices=("coarse", "medium", "fine", "xfine"), default=None,
-                   help="particle mesh: 305/598/1035/1646 nodes (default: medium for a point, "
-                        "coarse for a trajectory)")
+    p.add_argument("--resolution", choices=("coarse", "medium", "fine", "xfine"), default="coarse",
+                   help="particle mesh: 305/598/1035/1646 nodes (default: coarse)")
+    p.add_argument("--walls", choices=("coarse", "medium", "fine", "long", "none"), default="coarse",
+                   help="FEM wall-correction mesh (h = H/8, H/12, H/16; 'long': box 4H) or none "
+                        "(default: coarse)")
     p.add_argument("--dt", type=float, default=None, help="time step in H/u (default 0.02)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="PNG", help="write a plot (shape history or trajectory)")
@@ -51,7 +58,7 @@ def _plot(path, out, trajectory):
     fig, ax = plt.subplots(figsize=(5, 4))
     if trajectory:
         d = 0.5 - 0.5 * out["beta"]
-        ax.plot(out["z_path"], out["y_path"], "o-")
+        ax.plot(out["z"], out["y"], "o-")
         ax.plot([0, d, d], [d, d, 0], "k--", lw=0.8)
         ax.set_xlabel("z/H")
         ax.set_ylabel("y/H")
@@ -79,22 +86,19 @@ def run(name, args):
     if args.trajectory:
         if args.y is not None or args.z is not None:
             raise UsageError("--trajectory starts on the diagonal; do not give --y/--z with it")
-        out = mig.trajectory(args.beta, args.ca, start=args.start,
-                             resolution=args.resolution or "coarse", dt=args.dt)
+        if not 0.01 < args.start < 1:
+            raise UsageError(f"--start = {args.start!r} is invalid; must be in (0.01, 1)")
+        out = mig.focusing_length(args.beta, args.ca, start=args.start, resolution=args.resolution,
+                                  walls=args.walls, dt=args.dt)
+        first = out.pop("points")[0]
         res = dict(out)
-        res["y"] = out["y_path"]
-        res["z"] = out["z_path"]
-        res["y0"], res["z0"] = out["y"], out["z"]
-        last = out["velocities"][0] if out["velocities"] else [float("nan")] * 3
-        res["v_y"], res["v_z"] = last[1], last[2]
-        res["v_error"] = None
-        res["deformation"] = out["deformation"][0] if out["deformation"] else None
-        res.setdefault("L_focus_over_H", None)
+        res.update(y0=first["y"], z0=first["z"], v_y=first["v_y"], v_z=first["v_z"],
+                   v_error=first["v_error"], deformation=first["deformation"])
     else:
         if args.y is None or args.z is None:
             raise UsageError("give both --y and --z (point mode) or --trajectory")
         res = mig.quasi_steady_velocity(args.beta, args.ca, args.y, args.z,
-                                        resolution=args.resolution, dt=args.dt,
+                                        resolution=args.resolution, dt=args.dt, walls=args.walls,
                                         return_runs=bool(args.plot))
     if args.plot:
         _plot(args.plot, res, args.trajectory)
@@ -105,7 +109,9 @@ def run(name, args):
         print(f"beta={res['beta']} Ca={res['ca']} start (y,z)=({res['y0']:.4f},{res['z0']:.4f}) H")
         for t, x, y, z in zip(res["t"], res["x"], res["y"], res["z"]):
             print(f"  t={t:10.3f}  x={x:10.3f}  y={y:8.5f}  z={z:8.5f}")
-        print(f"L_focus/H = {res['L_focus_over_H']}   ({res['wall_time_s']:.1f} s; walls: {res['walls']})")
+        print(f"L_focus/H = {res['L_focus_over_H']}  (+-{res.get('L_focus_error')}; "
+              f"0.29/(beta^3 Ca) = {res.get('L_focus_law')}; {res['wall_time_s']:.1f} s; "
+              f"walls: {res['walls']})")
     else:
         print(f"beta={res['beta']} Ca={res['ca']} (y,z)=({res['y']},{res['z']}) H: "
               f"v_y={res['v_y']:.4e} v_z={res['v_z']:.4e} (+-{res['v_error']:.1e}) u_mean; "

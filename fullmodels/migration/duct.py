@@ -45,7 +45,6 @@ class SquareDuctFlow:
             raise ValueError(f"sign must be +1 or -1, got {sign!r}")
         self.sign = float(sign)
         self.n, self.k, self.amp, self.pressure_gradient = _coefficients(int(n_terms))
-        self._chb = np.cosh(self.k * HALF)
 
     def axial(self, y, z):
         y = np.asarray(y, dtype=float)[..., None]

@@ -262,3 +262,72 @@ def trajectory(beta, ca, start=0.9, y=None, z=None, end=0.01, resolution="coarse
         out["L_focus_over_H"] = X[reached - 1] + w * (X[reached] - X[reached - 1])
     out["wall_time_s"] = time.perf_counter() - t0
     return out
+
+
+DIAGONAL_FRACTIONS = (0.9, 0.75, 0.6, 0.45, 0.3, 0.18, 0.08)
+
+
+def focusing_length(beta, ca, start=0.9, end=0.01, fractions=None, resolution=None, walls=None,
+                    t_transient=None, t_window=None, dt=None):
+    """Quasi-steady diagonal trajectory and focusing length L_focus (seed 003 eq. 15 definition).
+
+    By the square's symmetry a particle starting on the diagonal stays on it, so its quasi-steady
+    trajectory is fixed by the radial migration velocity v_r(r) = (v_y + v_z)/√2 and the axial
+    velocity u(r) along the diagonal (r = √2·y). We measure both at ``fractions`` of the available
+    distance d = 1/2 − β/2 (``quasi_steady_velocity``) and integrate
+
+        t(r) = ∫_r^{r0} dr'/|v_r|,   x(r) = ∫_r^{r0} u dr'/|v_r|
+
+    with the trapezoidal rule in ln r on g = r/|v_r| (and u g), which is smooth and tends to a
+    constant at the axis where v_r ∝ r; below the smallest sampled fraction g and u are held at
+    their last values (linear regime). L_focus_over_H = x(end·r_avail) − x(start·r_avail).
+    ``L_focus_error`` is the difference to the same quadrature on every other sample point.
+    """
+    beta, ca = check_inputs(beta, ca)
+    if not (0.0 < end < start < 1.0):
+        raise ValueError(f"need 0 < end < start < 1, got start={start!r}, end={end!r}")
+    fr = sorted(set(DIAGONAL_FRACTIONS if fractions is None else fractions) | {start}, reverse=True)
+    fr = [f for f in fr if f <= start]
+    d = available_distance(beta)
+    t0 = time.perf_counter()
+    pts = []
+    for f in fr:
+        r = quasi_steady_velocity(beta, ca, f * d, f * d, resolution=resolution, walls=walls,
+                                  t_transient=t_transient, t_window=t_window, dt=dt)
+        pts.append(r)
+    rr = np.array([math.sqrt(2.0) * f * d for f in fr])
+    vr = np.array([(p["v_y"] + p["v_z"]) / math.sqrt(2.0) for p in pts])
+    u = np.array([p["u_axial"] for p in pts])
+    out = dict(beta=beta, ca=ca, fractions=fr, r=rr.tolist(), v_r=vr.tolist(), u_axial=u.tolist(),
+               v_error=[p["v_error"] for p in pts], deformation=[p["deformation"] for p in pts],
+               walls=pts[0]["walls"], resolution=pts[0]["resolution"], points=pts)
+    if np.any(vr >= 0):
+        out.update(L_focus_over_H=None, L_focus_error=None, L_focus_law=0.29 / (beta**3 * ca),
+                   t=[], x=[], y=[], z=[],
+                   note="radial velocity not towards the axis at some sample point")
+        out["wall_time_s"] = time.perf_counter() - t0
+        return out
+
+    def integrate(idx):
+        r_, g_, ug_ = rr[idx], rr[idx] / -vr[idx], u[idx] * rr[idx] / -vr[idx]
+        ln = np.log(r_)
+        r_end = end * math.sqrt(2.0) * d
+        # nodes: samples (decreasing r) then the end point with the last values held
+        ln_all = np.append(ln, math.log(r_end))
+        g_all, ug_all = np.append(g_, g_[-1]), np.append(ug_, ug_[-1])
+        dl = -np.diff(ln_all)
+        t = np.concatenate([[0.0], np.cumsum(0.5 * (g_all[1:] + g_all[:-1]) * dl)])
+        x = np.concatenate([[0.0], np.cumsum(0.5 * (ug_all[1:] + ug_all[:-1]) * dl)])
+        return np.exp(ln_all), t, x
+
+    r_path, t_path, x_path = integrate(np.arange(len(fr)))
+    sub = np.arange(0, len(fr), 2)
+    if sub[-1] != len(fr) - 1:
+        sub = np.append(sub, len(fr) - 1)
+    _, _, x_sub = integrate(sub)
+    out.update(t=t_path.tolist(), x=x_path.tolist(), y=(r_path / math.sqrt(2.0)).tolist(),
+               z=(r_path / math.sqrt(2.0)).tolist(), L_focus_over_H=float(x_path[-1]),
+               L_focus_error=float(abs(x_path[-1] - x_sub[-1])),
+               L_focus_law=0.29 / (beta**3 * ca))
+    out["wall_time_s"] = time.perf_counter() - t0
+    return out

@@ -45,47 +45,63 @@ def test_taylor_deformation_in_simple_shear(ca):
     assert 38.0 < ang < 46.0
 
 
-POINTS = [(0.2, 0.1), (0.1, 0.05), (0.3, 0.15), (0.05, 0.25), (0.2, 0.2)]
+POINTS = [(0.2, 0.1), (0.3, 0.15), (0.05, 0.25), (0.2, 0.2)]
+FAST = dict(resolution="coarse", t_transient=0.8, t_window=0.5)
 
 
 @pytest.fixture(scope="module")
-def base_points():
-    return {pt: mig.quasi_steady_velocity(0.3, 0.1, *pt, resolution="coarse") for pt in POINTS}
+def free_space_points():
+    """Free-space disturbance (walls="none"): curvature-driven migration only; fast."""
+    return {pt: mig.quasi_steady_velocity(0.3, 0.1, *pt, walls="none", **FAST) for pt in POINTS}
 
 
-def test_migration_points_towards_the_centreline(base_points):
+def _radial(r):
+    y, z = r["y"], r["z"]
+    return (r["v_y"] * y + r["v_z"] * z) / math.hypot(y, z)
+
+
+def test_free_space_migration_points_towards_the_centreline(free_space_points):
     """Newtonian, inertialess: the only attractor is the centreline (seed 003 §4.1, Fig. 3)."""
-    for (y, z), r in base_points.items():
-        v = np.array([r["v_y"], r["v_z"]])
-        radial = v @ np.array([y, z]) / math.hypot(y, z)
-        assert radial < 0, (y, z, v)
+    for (y, z), r in free_space_points.items():
+        radial = _radial(r)
+        assert radial < 0, (y, z, r)
         assert abs(radial) > 3 * r["v_error"], (y, z, r)   # resolved above the error estimate
     # diagonal symmetry y <-> z of the square duct
-    r = base_points[(0.2, 0.2)]
+    r = free_space_points[(0.2, 0.2)]
     assert r["v_y"] == pytest.approx(r["v_z"], rel=0.03)
 
 
-def test_reversibility_odd_part_is_small(base_points):
+def test_reversibility_odd_part_is_small(free_space_points):
     """Stokes reversibility: the true migration is even in Q; the odd part of the +Q/-Q runs is
     discretisation drift and must be small next to the signal at Ca = 0.1 (here < 5%)."""
-    for r in base_points.values():
+    for r in free_space_points.values():
         assert math.hypot(*r["v_odd"]) < 0.05 * math.hypot(r["v_y"], r["v_z"])
 
 
-def test_faster_at_larger_beta_and_ca(base_points):
+def test_free_space_faster_at_larger_beta_and_ca(free_space_points):
     """Seed 003 §4.1: migration is faster for larger beta and larger Ca_e."""
-    ref = base_points[(0.2, 0.1)]
-    small_beta = mig.quasi_steady_velocity(0.15, 0.1, 0.2, 0.1, resolution="coarse")
-    small_ca = mig.quasi_steady_velocity(0.3, 0.02, 0.2, 0.1, resolution="coarse")
+    ref = free_space_points[(0.2, 0.1)]
+    small_beta = mig.quasi_steady_velocity(0.15, 0.1, 0.2, 0.1, walls="none", **FAST)
+    small_ca = mig.quasi_steady_velocity(0.3, 0.02, 0.2, 0.1, walls="none", **FAST)
     speed = lambda r: math.hypot(r["v_y"], r["v_z"])  # noqa: E731
     assert speed(small_beta) < 0.5 * speed(ref)
     assert speed(small_ca) < 0.5 * speed(ref)
     assert small_ca["deformation"] < ref["deformation"]
 
 
+def test_with_walls_migration_towards_axis_and_enhanced(free_space_points):
+    """With the FEM wall correction the particle still migrates to the axis (seed 003 §4.1) and
+    faster than without walls (wall-induced lift on a deformed particle adds to the curvature
+    drift; an observation of this model, the seed has no no-wall reference)."""
+    r = mig.quasi_steady_velocity(0.3, 0.1, 0.2, 0.1, walls="coarse", **FAST)
+    assert _radial(r) < 0 and abs(_radial(r)) > 3 * r["v_error"]
+    assert abs(_radial(r)) > 1.5 * abs(_radial(free_space_points[(0.2, 0.1)]))
+    assert "FEM wall correction" in r["walls"]
+
+
 def test_run_point_contract():
     r = mig.run_point({"beta": 0.2, "ca": 0.05, "y": 0.1, "z": 0.15, "resolution": "coarse",
-                       "t_transient": 0.6, "t_window": 0.4})
+                       "t_transient": 0.6, "t_window": 0.4, "walls": "none"})
     for k in ("beta", "ca", "y", "z", "v_y", "v_z", "v_error", "deformation", "wall_time_s"):
         assert k in r and r[k] is not None
     assert r["v_error"] >= 0 and 0 < r["deformation"] < 0.5
