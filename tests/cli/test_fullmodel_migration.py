@@ -1,0 +1,38 @@
+"""`partrom fullmodel migration`: argument checks (exit 2) and the JSON contract."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+PY = [sys.executable, "-m", "cli.main", "fullmodel", "migration"]
+
+
+def _run(*args):
+    return subprocess.run(PY + list(args), capture_output=True, text=True, timeout=300)
+
+
+@pytest.mark.parametrize("args,word", [
+    (["--beta", "0", "--ca", "0.1", "--y", "0.1", "--z", "0.1"], "beta"),
+    (["--beta", "1.0", "--ca", "0.1", "--y", "0.1", "--z", "0.1"], "beta"),
+    (["--beta", "0.3", "--ca", "0", "--y", "0.1", "--z", "0.1"], "ca"),
+    (["--beta", "0.3", "--ca", "0.1", "--y", "0.36", "--z", "0.1"], "available region"),
+    (["--beta", "0.3", "--ca", "0.1", "--y", "0.1"], "--z"),
+    (["--beta", "0.3", "--ca", "0.1", "--trajectory", "--start", "1.2"], "--start"),
+])
+def test_bad_input_exits_2(args, word):
+    r = _run(*args, "--json")
+    assert r.returncode == 2, r.stderr
+    err = json.loads(r.stdout.strip().splitlines()[-1])
+    assert word in err["error"] and err["exit_code"] == 2
+
+
+def test_point_json_contract(tmp_path):
+    png = tmp_path / "d.png"
+    r = _run("--beta", "0.2", "--ca", "0.05", "--y", "0.15", "--z", "0.05", "--walls", "none",
+             "--json", "--plot", str(png))
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    for k in ("beta", "ca", "y", "z", "v_y", "v_z", "v_error", "deformation", "wall_time_s"):
+        assert k in out
+    assert out["v_y"] < 0 and 0 < out["deformation"] < 0.3 and png.stat().st_size > 0
