@@ -4,8 +4,8 @@ The Stokes velocity block is ``mu K (x) I_3`` (three copies of the scalar Q2 Lap
 hierarchy built on ``K`` serves all three components; the V-cycle below runs on ``(n, k)`` blocks,
 reading each level matrix once for the k columns (../shared/notes/stokes-fcm.md measured this
 2.2-2.5x faster than one ``aspreconditioner()`` call per component at equal iterations).
-Smoother: one symmetric Gauss-Seidel sweep (forward before, backward after the coarse correction),
-so the cycle is a fixed symmetric linear operator. Coarsest level: dense pseudo-inverse (also
+Smoother: ``sweeps`` symmetric SOR sweeps (forward before, backward after the coarse correction;
+``omega = 1`` is Gauss-Seidel), so the cycle is a fixed symmetric linear operator. Coarsest level: dense pseudo-inverse (also
 handles the singular fully periodic Laplacian, whose kernel is the constants).
 """
 from __future__ import annotations
@@ -19,7 +19,7 @@ __all__ = ["BlockVCycle", "lattice_aggregation"]
 
 
 @numba.njit(cache=True)
-def _gauss_seidel3(indptr, indices, data, dinv, x, b, forward):
+def _gauss_seidel3(indptr, indices, data, dinv, x, b, forward, omega):
     """One Gauss-Seidel sweep on an (n, 3) block (scalar accumulators, the common velocity case)."""
     n = x.shape[0]
     for t in range(n):
@@ -33,12 +33,11 @@ def _gauss_seidel3(indptr, indices, data, dinv, x, b, forward):
             s0 -= a * x[j, 0]
             s1 -= a * x[j, 1]
             s2 -= a * x[j, 2]
-        # the loop subtracted the diagonal term too: add it back
-        di = dinv[i]
-        aii = 1.0 / di
-        x[i, 0] = (s0 + aii * x[i, 0]) * di
-        x[i, 1] = (s1 + aii * x[i, 1]) * di
-        x[i, 2] = (s2 + aii * x[i, 2]) * di
+        # x_i <- x_i + omega (b_i - sum_j a_ij x_j) / a_ii   (SOR; omega = 1: Gauss-Seidel)
+        w = omega * dinv[i]
+        x[i, 0] += w * s0
+        x[i, 1] += w * s1
+        x[i, 2] += w * s2
 
 
 @numba.njit(cache=True)
@@ -162,7 +161,10 @@ class BlockVCycle:
     and accumulations stay float64).
     """
 
-    def __init__(self, K, aggregates=None, max_coarse=400, single=True, sweeps=1, **sa_kwargs):
+    def __init__(self, K, aggregates=None, max_coarse=400, single=True, sweeps=1, omega=1.0, **sa_kwargs):
+        self.omega = float(omega)
+        if not (0.0 < self.omega < 2.0):
+            raise ValueError(f"omega = {omega!r} is invalid; must be in (0, 2)")
         self.sweeps = int(sweeps)
         if self.sweeps < 1:
             raise ValueError(f"sweeps = {sweeps!r} is invalid; must be an integer >= 1")
@@ -235,9 +237,12 @@ class BlockVCycle:
         A = L["A"]
         data = L["data"]
         x = np.zeros_like(b)
-        gs = _gauss_seidel3 if b.shape[1] == 3 else _gauss_seidel
+        three = b.shape[1] == 3
         for _ in range(self.sweeps):
-            gs(L["indptr"], L["indices"], data, L["dinv"], x, b, True)
+            if three:
+                _gauss_seidel3(L["indptr"], L["indices"], data, L["dinv"], x, b, True, self.omega)
+            else:
+                _gauss_seidel(L["indptr"], L["indices"], data, L["dinv"], x, b, True)
         if b.shape[1] == 3:
             r = np.empty_like(b)
             _residual3(L["indptr"], L["indices"], data, x, b, r)
@@ -246,7 +251,10 @@ class BlockVCycle:
         xc = self._cycle(lvl + 1, np.ascontiguousarray(L["R"] @ r))
         x += L["P"] @ xc
         for _ in range(self.sweeps):
-            gs(L["indptr"], L["indices"], data, L["dinv"], x, b, False)
+            if three:
+                _gauss_seidel3(L["indptr"], L["indices"], data, L["dinv"], x, b, False, self.omega)
+            else:
+                _gauss_seidel(L["indptr"], L["indices"], data, L["dinv"], x, b, False)
         return x
 
     def __call__(self, b):
