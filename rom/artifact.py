@@ -24,7 +24,6 @@ anything wrong. The writer lives in :mod:`calibration.artifact_writer`.
 import hashlib
 import json
 import os
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from .errors import ArtifactError, ArtifactNotFound
@@ -67,13 +66,15 @@ def artifact_paths(path, name=None):
     return stem.with_name(stem.name + ".json"), stem.with_name(stem.name + ".npz")
 
 
-@dataclass(frozen=True)
 class Artifact:
-    """A loaded artifact: ``meta`` (the JSON dict), ``arrays`` (name -> ndarray), ``path``."""
+    """A loaded artifact: ``meta`` (the JSON dict), ``arrays`` (name -> read-only ndarray),
+    ``path`` (of the JSON). A plain class: dataclasses would cost CLI cold-start time."""
 
-    meta: dict
-    arrays: dict = field(repr=False)
-    path: str = ""
+    def __init__(self, meta, arrays, path=""):
+        self.meta, self.arrays, self.path = meta, arrays, path
+
+    def __repr__(self):
+        return f"Artifact({self.id!r}, kind={self.kind!r}, path={self.path!r})"
 
     @property
     def name(self):

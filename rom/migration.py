@@ -22,7 +22,7 @@ computed by Gauss-Legendre quadrature in ln r (:func:`focusing_quadrature`), or 
 artifact's focus table (a Chebyshev fit of ln L, ln T in (u, w), built by the fitter from the same
 quadrature). :func:`integrate_trajectory` integrates general (off-diagonal) trajectories.
 """
-from dataclasses import dataclass
+from collections import namedtuple
 
 import numpy as np
 
@@ -165,23 +165,13 @@ def focusing_quadrature(v_y, beta, ca, nodes=48, start=START_FRACTION, stop=STOP
     return L.reshape(shape), T.reshape(shape)
 
 
-@dataclass(frozen=True)
-class MigrationVelocity:
-    v_y: object
-    v_z: object
-    uncertainty_rel: float
-    artifact: str
-
-
-@dataclass(frozen=True)
-class FocusingLength:
-    """L_focus/H and T_focus (in H/ū), their relative uncertainty, and the artifact id."""
-
-    L_over_H: object
-    T_over_H_per_u: object
-    uncertainty_rel: float
-    artifact: str
-    method: str
+# plain named tuples (dataclasses would import inspect/typing: ~30 ms of CLI cold start)
+MigrationVelocity = namedtuple("MigrationVelocity", "v_y v_z uncertainty_rel artifact")
+MigrationVelocity.__doc__ = "(v_y, v_z)/ū, the artifact's relative uncertainty, the artifact id."
+FocusingLength = namedtuple("FocusingLength",
+                            "L_over_H T_over_H_per_u uncertainty_rel artifact method")
+FocusingLength.__doc__ = ("L_focus/H and T_focus (in H/ū), their relative uncertainty, the "
+                          "artifact id and the method (table or quadrature).")
 
 
 def _check_params(beta, ca):

@@ -9,7 +9,7 @@ the calibrated range of W/a (seed 000 §3-4; SPEC §2). Dimensional results use 
 Other geometric ratios (e.g. ``height_over_a``) are fixed by the campaign and recorded in the
 artifact's ``params["fixed_geometry"]``; a query at another ratio is out of domain.
 """
-from dataclasses import dataclass
+from collections import namedtuple
 
 import numpy as np
 
@@ -41,17 +41,13 @@ def optimum_from_coef(coef, log_x_range, n=4001):
     return x, yi, bool(edge)
 
 
-@dataclass(frozen=True)
-class PumpResult:
-    design: str
-    width_over_a: object
-    Q_over_a3omega: object
-    Q_m3_per_s: object
-    efficiency: object
-    force_N: object               # None if the artifact has no force coefficient
-    force_coefficient: object
-    uncertainty_rel: float        # LOO error of Q/(a³ω) relative to its scale
-    artifact: str
+class PumpResult(namedtuple("PumpResult", "design width_over_a Q_over_a3omega Q_m3_per_s "
+                                           "efficiency force_N force_coefficient uncertainty_rel "
+                                           "artifact")):
+    """Pump answer. ``force_N``/``force_coefficient`` are None if the artifact has no force
+    curve; ``uncertainty_rel`` is the LOO error of Q/(a³ω) relative to its scale."""
+
+    __slots__ = ()
 
     @property
     def Q_nl_per_h(self):
