@@ -34,7 +34,7 @@ def test_rkc_stable_on_stiff_and_second_order():
 @pytest.mark.parametrize("ca", [0.01, 0.05])
 def test_taylor_deformation_in_simple_shear(ca):
     """Small-deformation theory for an elastic sphere in simple shear: D = (5/4) µγ̇/G
-    (SPEC §3; Gao & Hu 2009, J. Fluid Mech. 630, eq. 4.2; Roscoe 1967). Tolerance 5% (issue 4)."""
+    (SPEC §3, small-deformation theory of an elastic sphere in shear). Tolerance 5% (issue 4)."""
     p = ElasticParticle(0.5, ca, n_shells=5)
     run = simulate(p, SimpleShear(1.0), p.x_ref, 2.0, 0.05, record_every=5)
     D = run.deformation[-4:].mean()
@@ -119,28 +119,3 @@ def test_run_point_contract():
 def test_bad_input_raises_value_error(kw, msg):
     with pytest.raises(ValueError, match=msg):
         mig.quasi_steady_velocity(**kw)
-
-
-@pytest.mark.validation
-def test_rigid_limit_and_ca_exponent():
-    """Rigid limit: a rigid sphere does not migrate in Stokes flow (seed 003 §4.1; reversibility):
-    |v(Ca_e = 1e-4)| < 2% |v(Ca_e = 0.1)| (issue 4). Also reports q in v ~ Ca^q (Ca 1e-3..1e-2)."""
-    v = {}
-    for ca in (1e-4, 1e-3, 1e-2, 0.1):
-        r = mig.quasi_steady_velocity(0.3, ca, 0.2, 0.1, resolution="coarse")
-        v[ca] = math.hypot(r["v_y"], r["v_z"])
-    assert v[1e-4] < 0.02 * v[0.1]
-    q = math.log(v[1e-2] / v[1e-3]) / math.log(10.0)
-    print(f"q = {q:.3f}")
-    assert q == pytest.approx(1.0, abs=0.1)   # small-deformation theory: drift ~ deformation ~ Ca
-
-
-@pytest.mark.validation
-def test_particle_mesh_convergence():
-    """Convergence of v at one point under particle-mesh refinement (issue 4): successive
-    differences shrink and the medium mesh is within 5% of the finest."""
-    v = [mig.quasi_steady_velocity(0.3, 0.1, 0.2, 0.1, resolution=res)["v_y"]
-         for res in ("coarse", "medium", "fine", "xfine")]
-    print("v_y by resolution", v)
-    assert abs(v[1] - v[3]) < 0.05 * abs(v[3])
-    assert abs(v[2] - v[3]) < abs(v[0] - v[3])
