@@ -219,7 +219,7 @@ def assemble_bilinear(mesh, form, rows="velocity", cols="velocity", chunk=4096, 
     dofs = {"velocity": (mesh.velocity_dofs, mesh.n_nodes), "pressure": (mesh.pressure_dofs, mesh.n_vertices)}
     rd, nr = dofs[rows]
     cd, nc = dofs[cols]
-    out = sp.csr_matrix((nr, nc))
+    parts = []
     for s in range(0, mesh.n_elements, chunk):
         e = np.arange(s, min(s + chunk, mesh.n_elements))
         _, w = mesh.element_quadrature(e, order=order)
@@ -228,8 +228,11 @@ def assemble_bilinear(mesh, form, rows="velocity", cols="velocity", chunk=4096, 
         Ae = form(phi, dphi, w, psi, dpsi)
         R = np.broadcast_to(rd[e][:, :, None], Ae.shape).ravel()
         C = np.broadcast_to(cd[e][:, None, :], Ae.shape).ravel()
-        out = out + sp.coo_matrix((Ae.ravel(), (R, C)), shape=(nr, nc)).tocsr()
+        parts.append(sp.coo_matrix((Ae.ravel(), (R, C)), shape=(nr, nc)).tocsr())
         del Ae, R, C
+    while len(parts) > 1:            # balanced pairwise sums: O(nnz log(chunks)), not O(nnz chunks)
+        parts = [parts[i] + parts[i + 1] if i + 1 < len(parts) else parts[i] for i in range(0, len(parts), 2)]
+    out = parts[0] if parts else sp.csr_matrix((nr, nc))
     out.sum_duplicates()
     return out
 

@@ -116,3 +116,25 @@ def test_bad_solve_input():
         S.solve(body_force=lambda x: np.zeros((1, 3)))
     with pytest.raises(ValueError, match="x0"):
         S.solve(uniform_force=(1, 0, 0), x0=(np.zeros((2, 3)), np.zeros(2)))
+
+
+def test_element_route_matches_tensor_route():
+    """A BoxMesh flagged non-affine takes the element-assembly route a mapped (gear-pump) mesh uses;
+    on the same box both routes must give the same solution."""
+    from dataclasses import dataclass
+
+    @dataclass(frozen=True)
+    class ElementRouteBox(BoxMesh):
+        @property
+        def is_affine_uniform(self):
+            return False
+
+    args = ((1.0, 0.8, 1.2), (4, 3, 4), (True, False, False))
+    f = lambda x: np.stack([1 + np.sin(3 * x[:, 1]), np.cos(2 * x[:, 0]) * x[:, 2], x[:, 0] * x[:, 1]], 1)
+    a = StokesSolver(BoxMesh(*args), 0.9, tol=1e-10).solve(body_force=f)
+    s = StokesSolver(ElementRouteBox(*args), 0.9, tol=1e-10)
+    b = s.solve(body_force=f)
+    assert np.allclose(a.velocity, b.velocity, atol=1e-8 * np.abs(a.velocity).max())
+    assert np.allclose(a.pressure, b.pressure, atol=1e-8 * np.abs(a.pressure).max())
+    lo, hi = s.Mp_bounds          # estimated spectrum of D^-1 M_p brackets Wathen's [1/8, 27/8]
+    assert lo <= 1 / 8 + 1e-3 and hi >= 27 / 8 * 0.9
