@@ -60,21 +60,7 @@ def plot_sweep(records, path):
 
 
 def write_vtk(rec, path):
-    """Write the t = 0 velocity field (nodal u) of a record run with keep_field=True to a VTU file."""
-    import meshio
+    """Write the t = 0 velocity field of a record run with keep_field=True to a VTU file (fem.export)."""
+    from fullmodels.fem.export import write_vtu
 
-    mesh, u = rec["_mesh"], rec["_field"]
-    try:
-        from fullmodels.fem import io as _io   # H1's exporter, if present
-        if hasattr(_io, "write_vtu"):
-            return _io.write_vtu(path, mesh, {"velocity": u})
-    except ImportError:
-        pass
-    pts = mesh.node_coordinates()
-    # Q2 nodes as a point cloud with 27-node hexahedra where the element is not wrapped periodically
-    dofs = np.asarray(mesh.velocity_dofs)
-    corner = [0, 2, 8, 6, 18, 20, 26, 24]     # local Q2 indices of the 8 vertices (x fastest, 3x3x3)
-    cells = dofs[:, corner]
-    span = np.ptp(pts[cells][:, :, 0], axis=1)
-    cells = cells[span < 0.5 * mesh.lengths[0]]
-    meshio.write(path, meshio.Mesh(pts, [("hexahedron", cells)], point_data={"velocity": np.asarray(u)}))
+    return write_vtu(path, rec["_mesh"], velocity=rec["_field"])

@@ -48,9 +48,11 @@ def test_bad_arguments_exit_2_naming_argument(argv, needle):
     assert needle in json.loads(p.stdout.strip().splitlines()[-1])["error"]
 
 
-def test_sweep_json(capsys):
+def test_sweep_json(capsys, tmp_path):
+    png = tmp_path / "sweep.png"
     rc = main(["fullmodel", "pump-sweep", "--design", "peristaltic", "--widths", "4um,5um",
-               "--phases", "1", "--json"])
+               "--phases", "1", "--json", "--plot", str(png)])
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
     assert [round(r["width_m"] * 1e6, 6) for r in out["sweep"]] == [4.0, 5.0]
+    assert png.stat().st_size > 1000
