@@ -23,7 +23,8 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["envelope_moments", "envelope_moments_uniform", "gaussian_values"]
+__all__ = ["envelope_moments", "envelope_moments_uniform", "envelope_moments_tensor", "gaussian_values",
+           "spread", "average"]
 
 
 @numba.njit(cache=True, fastmath=True)
@@ -128,3 +129,105 @@ def gaussian_values(points, centre, sigma):
         dz = points[i, 2] - centre[2]
         out[i] = c * math.exp(h * (dx * dx + dy * dy + dz * dz))
     return out
+
+
+@numba.njit(cache=True)
+def spread(n_nodes, dofs, owner, C1, C2, F, G):
+    """Nodal load ``b (n_nodes, 3)``: ``b[dofs[e, a], i] += C1[e, a] F[n, i] - C2[e, a, j] G[n, i, j]``
+    with ``n = owner[e]`` (monopole, and dipole integrated by parts onto the basis gradients)."""
+    b = np.zeros((n_nodes, 3))
+    ne, nb = dofs.shape
+    for e in range(ne):
+        n = owner[e]
+        for a in range(nb):
+            d = dofs[e, a]
+            c = C1[e, a]
+            g0 = C2[e, a, 0]
+            g1 = C2[e, a, 1]
+            g2 = C2[e, a, 2]
+            for i in range(3):
+                b[d, i] += c * F[n, i] - (g0 * G[n, i, 0] + g1 * G[n, i, 1] + g2 * G[n, i, 2])
+    return b
+
+
+@numba.njit(cache=True)
+def average(u, dofs, owner, C1, C2, N):
+    """Gaussian averages (the transpose of :func:`spread`): ``V (N, 3)`` and ``A (N, 3, 3)``,
+    ``A[n, i, j] = sum C2[e, a, j] u[dofs[e, a], i]``."""
+    V = np.zeros((N, 3))
+    A = np.zeros((N, 3, 3))
+    ne, nb = dofs.shape
+    for e in range(ne):
+        n = owner[e]
+        for a in range(nb):
+            d = dofs[e, a]
+            c = C1[e, a]
+            for i in range(3):
+                ui = u[d, i]
+                V[n, i] += c * ui
+                A[n, i, 0] += C2[e, a, 0] * ui
+                A[n, i, 1] += C2[e, a, 1] * ui
+                A[n, i, 2] += C2[e, a, 2] * ui
+    return V, A
+
+
+@numba.njit(cache=True, fastmath=True)
+def envelope_moments_tensor(offsets, h, xi, wq, L, dL, local, s1, s2):
+    """Same sums as :func:`envelope_moments` on an axis-aligned uniform box with the tensor Gauss
+    rule, using that both the Gaussian and the Q2 basis factorise per axis:
+    ``C1[e, a] = c1 prod_d M_d[a_d]``, ``M_d[b] = sum_q w_q h_d g_d(x_q) L_b(xi_q)``, and likewise
+    for ``C2`` with one factor replaced by the derivative. Exact (same quadrature), ~25x fewer
+    operations: 2 x 3 one-dimensional exponentials per element and axis instead of 2 x 27.
+
+    offsets (ne, 3): element lower corner minus the (periodically shifted) particle centre;
+    h (3,) element edges; xi, wq (nq1,) 1D Gauss points/weights on [0, 1]; L, dL (nq1, 3) 1D Q2
+    values and reference derivatives; local (nb, 3) local node (a, b, c) offsets (Q2_LOCAL).
+    """
+    ne = offsets.shape[0]
+    nq = xi.shape[0]
+    nb = local.shape[0]
+    C1 = np.zeros((ne, nb))
+    C2 = np.zeros((ne, nb, 3))
+    c1 = (2.0 * math.pi * s1 * s1) ** -1.5
+    c2 = (2.0 * math.pi * s2 * s2) ** -1.5
+    h1 = -0.5 / (s1 * s1)
+    h2 = -0.5 / (s2 * s2)
+    M1 = np.empty((3, 3))   # [axis, basis]: sigma1 envelope x basis value
+    M2 = np.empty((3, 3))   # sigma2 envelope x basis value
+    D2 = np.empty((3, 3))   # sigma2 envelope x basis derivative (physical)
+    m1 = 0.0
+    m2 = 0.0
+    for e in range(ne):
+        s1m = 1.0
+        s2m = 1.0
+        for d in range(3):
+            t1 = 0.0
+            t2 = 0.0
+            for b in range(3):
+                M1[d, b] = 0.0
+                M2[d, b] = 0.0
+                D2[d, b] = 0.0
+            for q in range(nq):
+                t = offsets[e, d] + xi[q] * h[d]
+                wh = wq[q] * h[d]
+                g1 = wh * math.exp(h1 * t * t)
+                g2 = wh * math.exp(h2 * t * t)
+                t1 += g1
+                t2 += g2
+                for b in range(3):
+                    M1[d, b] += g1 * L[q, b]
+                    M2[d, b] += g2 * L[q, b]
+                    D2[d, b] += g2 * dL[q, b] / h[d]
+            s1m *= t1
+            s2m *= t2
+        m1 += c1 * s1m
+        m2 += c2 * s2m
+        for a in range(nb):
+            ax = local[a, 0]
+            ay = local[a, 1]
+            az = local[a, 2]
+            C1[e, a] = c1 * M1[0, ax] * M1[1, ay] * M1[2, az]
+            C2[e, a, 0] = c2 * D2[0, ax] * M2[1, ay] * M2[2, az]
+            C2[e, a, 1] = c2 * M2[0, ax] * D2[1, ay] * M2[2, az]
+            C2[e, a, 2] = c2 * M2[0, ax] * M2[1, ay] * D2[2, az]
+    return C1, C2, m1, m2

@@ -47,7 +47,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.sparse as sp
 
 from . import kernels as _k
 from .theory import sigma_dipole, sigma_monopole
@@ -134,29 +133,30 @@ class FCMResult:
 
 
 class _Stencil:
-    """Sparse spreading/averaging operators of one particle configuration."""
+    """Spreading/averaging data of one particle configuration: for every (element, particle) pair
+    in the envelopes' support the element's node numbers and the moments C1, C2
+    (:mod:`fullmodels.fcm.kernels`)."""
 
-    def __init__(self, P1, P2, mass1, mass2, n_points):
-        self.P1 = P1                       # (n_nodes, N) csr
-        self.P2 = P2                       # 3 x (n_nodes, N) csr
-        self.P1T = P1.T.tocsr()
-        self.P2T = [p.T.tocsr() for p in P2]
+    def __init__(self, n_nodes, dofs, owner, C1, C2, mass1, mass2, n_points):
+        self.n_nodes = n_nodes
+        self.dofs = dofs
+        self.owner = owner
+        self.C1 = C1
+        self.C2 = C2
+        self.N = len(mass1)
         self.mass1 = mass1
         self.mass2 = mass2
         self.n_points = n_points
 
     def spread(self, F, G):
         """Nodal load (n_nodes, 3) of monopoles F (N, 3) and dipoles G (N, 3, 3)."""
-        b = self.P1 @ F
-        for j in range(3):
-            b -= self.P2[j] @ np.ascontiguousarray(G[:, :, j])
-        return b
+        return _k.spread(self.n_nodes, self.dofs, self.owner, self.C1, self.C2,
+                         np.ascontiguousarray(F, dtype=float), np.ascontiguousarray(G, dtype=float))
 
     def average(self, u):
         """Gaussian averages: V (N, 3) and A (N, 3, 3), A[n, i, j] = <d_j u_i>_sigma2."""
-        V = self.P1T @ u
-        A = np.stack([self.P2T[j] @ u for j in range(3)], axis=-1)
-        return V, A
+        return _k.average(np.ascontiguousarray(u, dtype=float), self.dofs, self.owner, self.C1, self.C2,
+                          self.N)
 
 
 class FCMSystem:
@@ -175,10 +175,12 @@ class FCMSystem:
     tol : scaled residual of the moment iteration (default 1e-4), maxiter : CG iterations (default 60).
     min_sigma_over_h : smallest accepted ``sigma1 / h`` (default :data:`MIN_SIGMA_OVER_H`).
     quad_order : Gauss points per axis used for the envelopes (default 3, as the Stokes assembly).
+    kernel : ``"auto"`` (tensor-factorised kernel on axis-aligned uniform boxes, point kernel
+        otherwise), ``"tensor"`` or ``"points"`` (force one; both give the same sums to rounding).
     """
 
     def __init__(self, stokes_solver, radius, dipole=True, wall_rule="truncate", cutoff=5.0,
-                 tol=1e-4, maxiter=60, min_sigma_over_h=MIN_SIGMA_OVER_H, quad_order=3):
+                 tol=1e-4, maxiter=60, min_sigma_over_h=MIN_SIGMA_OVER_H, quad_order=3, kernel="auto"):
         self.solver = stokes_solver
         self.mesh = stokes_solver.mesh
         self.mu = float(stokes_solver.viscosity)
@@ -204,6 +206,12 @@ class FCMSystem:
         if self.maxiter < 1:
             raise ValueError(f"maxiter = {maxiter!r} is invalid; must be an integer >= 1")
         self.quad_order = int(quad_order)
+        if kernel not in ("auto", "tensor", "points"):
+            raise ValueError(f"kernel = {kernel!r} is invalid; must be 'auto', 'tensor' or 'points'")
+        if kernel == "tensor" and not (getattr(self.mesh, "is_affine_uniform", False)
+                                       and hasattr(self.mesh, "element_lower_corner")):
+            raise ValueError("kernel = 'tensor' needs an axis-aligned uniform box mesh (is_affine_uniform)")
+        self.kernel = kernel
         h = max(self.mesh.h)
         self.sigma_over_h = self.sigma1 / h
         if self.sigma_over_h < float(min_sigma_over_h):
@@ -218,6 +226,7 @@ class FCMSystem:
         self._cache_key = None
         self._cache = None
         self._last = None
+        self._basis = None
 
     # ------------------------------------------------------------------ geometry
     def _check_positions(self, positions):
@@ -243,38 +252,49 @@ class FCMSystem:
         if key == self._cache_key:
             return self._cache
         mesh = self.mesh
-        rows, cols, d1, d2 = [], [], [], [[], [], []]
+        uniform = bool(getattr(mesh, "is_affine_uniform", False))
+        tensor = uniform and hasattr(mesh, "element_lower_corner") and self.kernel != "points"
+        if tensor and self._basis is None:
+            from fullmodels.fem import q2 as _q2
+            xi, wq = _q2.gauss_1d(self.quad_order)
+            L, dL = _q2.q2_1d(xi)
+            self._basis = (np.asarray(mesh.h, dtype=float), xi, wq, np.ascontiguousarray(L),
+                           np.ascontiguousarray(dL), np.ascontiguousarray(_q2.Q2_LOCAL))
+        elif uniform and self._basis is None:
+            phi, dphi = mesh.basis_at_quadrature([0], order=self.quad_order)
+            self._basis = (np.ascontiguousarray(phi), np.ascontiguousarray(dphi[0]))
+        dofs, owner, c1s, c2s = [], [], [], []
         m1 = np.zeros(len(x))
         m2 = np.zeros(len(x))
         npts = 0
         for n, Y in enumerate(x):
             el, shift = mesh.elements_near(Y, self.cutoff * self.sigma1)
-            pts, w = mesh.element_quadrature(el, order=self.quad_order)
-            phi, dphi = mesh.basis_at_quadrature(el, order=self.quad_order)
             centres = Y[None, :] + shift
-            if dphi.ndim == 4 and dphi.strides[0] == 0:
-                C1, C2, m1[n], m2[n] = _k.envelope_moments_uniform(
-                    pts, w, centres, np.ascontiguousarray(phi), np.ascontiguousarray(dphi[0]),
-                    self.sigma1, self.sigma2)
+            if tensor:
+                offs = np.ascontiguousarray(mesh.element_lower_corner(el) - centres)
+                C1, C2, m1[n], m2[n] = _k.envelope_moments_tensor(offs, *self._basis, self.sigma1, self.sigma2)
+                npts += el.size * self.quad_order ** 3
+            elif uniform:
+                pts, w = mesh.element_quadrature(el, order=self.quad_order)
+                npts += w.size
+                C1, C2, m1[n], m2[n] = _k.envelope_moments_uniform(pts, w, centres, self._basis[0],
+                                                                   self._basis[1], self.sigma1, self.sigma2)
             else:
+                pts, w = mesh.element_quadrature(el, order=self.quad_order)
+                npts += w.size
+                phi, dphi = mesh.basis_at_quadrature(el, order=self.quad_order)
                 C1, C2, m1[n], m2[n] = _k.envelope_moments(pts, w, centres, np.ascontiguousarray(phi),
                                                            dphi, self.sigma1, self.sigma2)
             if self.wall_rule == "renormalise":
                 C1 /= m1[n]
                 C2 /= m2[n]
-            npts += w.size
-            dofs = mesh.velocity_dofs[el].ravel()
-            rows.append(dofs)
-            cols.append(np.full(dofs.size, n, dtype=np.int64))
-            d1.append(C1.ravel())
-            for j in range(3):
-                d2[j].append(C2[:, :, j].ravel())
-        rows = np.concatenate(rows)
-        cols = np.concatenate(cols)
-        shape = (mesh.n_nodes, len(x))
-        P1 = sp.csr_matrix((np.concatenate(d1), (rows, cols)), shape=shape)
-        P2 = [sp.csr_matrix((np.concatenate(d2[j]), (rows, cols)), shape=shape) for j in range(3)]
-        st = _Stencil(P1, P2, m1, m2, npts)
+            dofs.append(mesh.velocity_dofs[el])
+            owner.append(np.full(el.size, n, dtype=np.int64))
+            c1s.append(C1)
+            c2s.append(C2)
+        st = _Stencil(mesh.n_nodes, np.ascontiguousarray(np.concatenate(dofs), dtype=np.int64),
+                      np.concatenate(owner), np.concatenate(c1s), np.ascontiguousarray(np.concatenate(c2s)),
+                      m1, m2, npts)
         self._cache_key, self._cache = key, st
         return st
 

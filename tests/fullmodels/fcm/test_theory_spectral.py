@@ -92,3 +92,22 @@ def test_envelope_kernels_agree_and_integrate_to_one():
     # plain numpy reference for one element
     g1 = w[3] * gaussian_values(pts[3], c[3], s1)
     assert np.allclose(C1[3], g1 @ phi, rtol=1e-12, atol=1e-16)
+
+
+def test_tensor_kernel_equals_point_kernel():
+    from fullmodels.fcm import FCMSystem
+    from fullmodels.fem.mesh import BoxMesh
+
+    class _S:   # the stencil needs only mesh and viscosity
+        def __init__(self, mesh):
+            self.mesh, self.viscosity = mesh, 1.0
+
+    mesh = BoxMesh((2.0, 1.0, 1.5), (16, 8, 12), (True, False, True))
+    Y = [[0.05, 0.06, 1.45], [1.1, 0.6, 0.7]]      # one near the wall y = 0 and a periodic corner
+    st_t = FCMSystem(_S(mesh), 0.12, kernel="tensor").stencil(Y)
+    st_p = FCMSystem(_S(mesh), 0.12, kernel="points").stencil(Y)
+    assert np.array_equal(st_t.dofs, st_p.dofs)
+    assert np.allclose(st_t.C1, st_p.C1, rtol=1e-11, atol=1e-13 * np.abs(st_p.C1).max())
+    assert np.allclose(st_t.C2, st_p.C2, rtol=1e-11, atol=1e-13 * np.abs(st_p.C2).max())
+    assert np.allclose(st_t.mass1, st_p.mass1, rtol=1e-12) and np.allclose(st_t.mass2, st_p.mass2, rtol=1e-12)
+    assert st_t.mass1[0] < 0.99 < st_t.mass1[1]      # the first envelope is cut by the wall y = 0
