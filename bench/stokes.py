@@ -8,6 +8,10 @@ Baseline, measured in the same subprocess right after: pyamg smoothed-aggregatio
 7-point Poisson matrix (``pyamg.gallery.poisson``) with about as many unknowns as the Stokes system,
 CG acceleration, tolerance 1e-8, set-up and solve timed separately.
 
+Wall-clock and process CPU times are both printed: the CPU shares the machine with other jobs, so
+the load average before each size is printed too (CPU time is the less load-sensitive figure; BLAS is
+limited to one thread inside the solver, pyamg's Poisson set-up may use more).
+
 Targets (issue 2): iterations grow < 30% per 8x DOFs; Stokes (set-up + solve) <= 4x Poisson;
 <= 2 kB peak memory per DOF; 1M DOFs to 1e-8 in <= 30 s of set-up + solve on 2 cores.
 "Set-up" = assembly + AMG set-up.
@@ -32,21 +36,29 @@ def _one(n):
 
     from fullmodels.fem import BoxMesh, StokesSolver
 
+    import pyamg  # noqa: F401  (imported before the baseline reading)
+
+    base_rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
     mesh = BoxMesh((1.0, 1.0, 1.0), (n, n, n), periodic=(True, False, False))
+    c0 = time.process_time()
     solver = StokesSolver(mesh, 1.0, tol=1e-8)
+    c1 = time.process_time()
 
     def f(x):
         return np.stack([1 + np.sin(2 * np.pi * x[:, 1]) * np.cos(3 * x[:, 2]),
                          np.cos(2 * np.pi * x[:, 0]) * x[:, 2], x[:, 0] * x[:, 1]], axis=1)
 
     load = solver.body_force_load(f)
+    c2 = time.process_time()
     sol = solver.solve(load=load)
+    c3 = time.process_time()
     rss_stokes = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024   # Linux: kB
     out = {"cells": n, "dofs": int(solver.n_unknowns), "assembly_s": solver.timings["assembly"],
            "amg_setup_s": solver.timings["amg_setup"], "iterations": int(sol.info["iterations"]),
            "solve_s": sol.info["solve_time"], "residual": sol.info["residual"],
-           "peak_rss_bytes": int(rss_stokes), "amg_levels": solver.amg.n_levels,
-           "amg_operator_complexity": solver.amg.operator_complexity}
+           "peak_rss_bytes": int(rss_stokes), "baseline_rss_bytes": int(base_rss), "amg_levels": solver.amg.n_levels,
+           "amg_operator_complexity": solver.amg.operator_complexity,
+           "setup_cpu_s": c1 - c0, "solve_cpu_s": c3 - c2}
     del solver, sol, load
 
     import pyamg
@@ -54,14 +66,16 @@ def _one(n):
     m = max(2, round(out["dofs"] ** (1.0 / 3.0)))
     A = pyamg.gallery.poisson((m, m, m), format="csr")
     b = np.random.default_rng(0).standard_normal(A.shape[0])
+    c0 = time.process_time()
     t0 = time.perf_counter()
     ml = pyamg.smoothed_aggregation_solver(A)
     t1 = time.perf_counter()
     res = []
     ml.solve(b, tol=1e-8, accel="cg", residuals=res, maxiter=500)
     t2 = time.perf_counter()
+    c2 = time.process_time()
     out.update({"poisson_unknowns": int(A.shape[0]), "poisson_setup_s": t1 - t0, "poisson_solve_s": t2 - t1,
-                "poisson_iterations": len(res) - 1})
+                "poisson_iterations": len(res) - 1, "poisson_cpu_s": c2 - c0})
     print("RESULT " + json.dumps(out), flush=True)
 
 
@@ -93,7 +107,8 @@ def main(argv=None):
               f"peak {r['peak_rss_bytes'] / 1e9:5.2f} GB ({r['peak_rss_bytes'] / r['dofs']:5.0f} B/DOF)  | "
               f"Poisson {r['poisson_unknowns']:,d}: setup {r['poisson_setup_s']:5.2f} s solve "
               f"{r['poisson_solve_s']:5.2f} s ({r['poisson_iterations']} its)  | Stokes/Poisson "
-              f"{st / po:4.2f}  load {load:.1f}", flush=True)
+              f"{st / po:4.2f}  | CPU s: Stokes {r['setup_cpu_s'] + r['solve_cpu_s']:.1f}, Poisson "
+              f"{r['poisson_cpu_s']:.1f}  | load {load:.1f}", flush=True)
     print("\ntargets:")
     import math
     for i, a in enumerate(rows):
