@@ -17,7 +17,9 @@ _PUMP_EPILOG = """examples:
       # seed 000 §3: 24 x 6 x 4 µm channel, six 1.5 µm beads; the paper reports Q/(a^3 w) = -1.426,
       # i.e. about -0.11 nl/h at 1 Hz
   partrom fullmodel pump --design peristaltic --no-dipole --phases 8 --plot q.png
-  partrom fullmodel pump --design gear --resolution coarse --json"""
+  partrom fullmodel pump --design gear --resolution medium --phases 8 --json
+      # seed 000 §4 (reported +1.483); geometry inferred in docs/pumps.md (figure-8 cavity)
+  partrom fullmodel pump --design gear --cavity none --json   # straight 19 x 11.4 x 4 µm channel"""
 
 _SWEEP_HELP = "width sweep of a micro-pump (seed 000 figs. 7-8, 13)"
 _SWEEP_EPILOG = """examples:
@@ -42,8 +44,8 @@ def _common(p):
                    help="FCM Gaussians overlapping a wall: truncated or renormalised inside the fluid")
     p.add_argument("--parasitic-x3", default="0", metavar="FRACTION",
                    help="peristaltic only: x3 oscillation amplitude as a fraction of A2 (seed: 0.1)")
-    p.add_argument("--cavity", choices=("none", "figure8"), default="none",
-                   help="gear only: straight channel (none) or lobed cavity (figure8, mapped mesh)")
+    p.add_argument("--cavity", choices=("none", "figure8"), default="figure8",
+                   help="gear only: lobed cavity (figure8, mapped mesh; default) or straight channel (none)")
     p.add_argument("--resolution", choices=_RESOLUTIONS, default="coarse",
                    help="mesh level (docs/pumps.md; default: coarse)")
     p.add_argument("--phases", default="16", help="phase points over the symmetry window (default: 16)")

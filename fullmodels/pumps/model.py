@@ -138,7 +138,7 @@ def run_pump(params):
     params (SI): design ('peristaltic'|'gear'), width, radius, frequency (Hz), viscosity (Pa s),
     resolution ('coarse'|'medium'|'fine'|'xfine'), phases (int >= 1), dipole (bool), wall_rule
     ('truncate'|'renormalise'), parasitic_x3 (peristaltic), height (peristaltic channel height, default
-    6 µm), index_base (0: the paper's n = 0..5), cavity ('none'|'figure8', gear), gear_spacing,
+    6 µm), index_base (0: the paper's n = 0..5), cavity ('figure8' (default) | 'none', gear), gear_spacing,
     gear_height (straight gear channel), gear_gap, gear_clearance, cavity_radius, channel_height
     (figure-8 cavity), solver_tol, keep_field (bool: return the t = 0 nodal velocity under '_field').
     """
@@ -154,7 +154,7 @@ def run_pump(params):
     wall_rule = p.get("wall_rule", "truncate")
     if wall_rule not in WALL_RULES:
         raise ValueError(f"wall_rule={wall_rule!r} out of range: must be one of {', '.join(WALL_RULES)}")
-    cavity = p.get("cavity", "none") if kin.design == "gear" else "none"
+    cavity = p.get("cavity", "figure8") if kin.design == "gear" else "none"
     tol = float(p.get("solver_tol", 1e-8))
 
     mesh = build_mesh(kin, resolution, cavity=cavity, cavity_radius=float(p.get("cavity_radius", 3.5 * UM)),

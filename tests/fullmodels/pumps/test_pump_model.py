@@ -74,10 +74,19 @@ def test_bad_params_raise_valueerror():
 def test_gear_pump_straight_channel_runs_and_pumps_forward():
     """Gear pump, straight channel (docs/pumps.md geometry): the lobes' outer sides move towards +x1, so the
     net flow is towards +x1 (seed §4: Q/(a^3 w) = +1.483 with a cavity). Sign only on this coarse grid."""
-    rec = run_point(dict(BASE, design="gear", phases=2))
+    rec = run_point(dict(BASE, design="gear", phases=2, cavity="none"))
     assert rec["Q_over_a3omega"] > 0
     assert rec["velocity_tracking_error"] < 0.01
     assert len(rec["omega_t0"]) == 4
+
+
+def test_gear_pump_figure8_cavity_mapped_mesh_runs():
+    """The lobed (figure-8) cavity on the mapped hexahedral mesh: one phase point, coarse. At t = 0 the
+    instantaneous flow is forward (+x1) and the targets are met."""
+    rec = run_point(dict(BASE, design="gear", phases=1, cavity="figure8"))
+    assert rec["cavity"] == "figure8"
+    assert rec["Q_t0_over_a3omega"] > 0
+    assert rec["velocity_tracking_error"] < 0.01
 
 
 # ------------------------------------------------------------------------------------------ validation
