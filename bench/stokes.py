@@ -122,7 +122,9 @@ def main(argv=None):
         st = r["assembly_s"] + r["amg_setup_s"] + r["solve_s"]
         po = r["poisson_setup_s"] + r["poisson_solve_s"]
         print(f"  {r['dofs']:>9,d} DOFs: Stokes/Poisson (setup+solve) {st / po:.2f} (target <= 4); "
-              f"{r['peak_rss_bytes'] / r['dofs'] / 1e3:.2f} kB/DOF (target <= 2); setup+solve {st:.1f} s"
+              f"{r['peak_rss_bytes'] / r['dofs'] / 1e3:.2f} kB/DOF (target <= 2; "
+              f"{(r['peak_rss_bytes'] - r['baseline_rss_bytes']) / r['dofs'] / 1e3:.2f} net of the "
+              f"{r['baseline_rss_bytes'] / 1e9:.2f} GB interpreter baseline); setup+solve {st:.1f} s"
               + (" (target <= 30 s at 1M)" if r["dofs"] >= 1e6 else ""))
     if args.json:
         with open(args.json, "w") as fh:
