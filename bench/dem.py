@@ -14,7 +14,8 @@ exponential update; for ``walls`` also the 6 plane gaps and a Hertz normal force
 contact, *without* sub-stepping, so the baseline is cheaper than the real contact step). Targets
 (../shared/SPEC.md, issue 5): >= 2e7 particle-steps/s per core analytic, >= 5e6 trilinear, >= 10x
 numpy. Run: ``python bench/dem.py [--quick]``. The machine may be shared: timings are the best of
-``--repeat`` runs and numba is timed at 1 thread (per core) and at all threads.
+``--repeat`` runs; numpy (single-threaded) and numba at 1 thread are timed in process CPU time (so a
+busy machine does not count against them), numba at all threads in wall time.
 """
 import argparse
 import math
@@ -119,10 +120,10 @@ def time_numpy(n, field, steps, walls=False):
     p = make_particles(n)
     x, v = p.x.copy(), p.v.copy()
     np_step(x, v, field, DT, walls)
-    t = time.perf_counter()
+    c = time.process_time()
     for _ in range(steps):
         np_step(x, v, field, DT, walls)
-    return n * steps / (time.perf_counter() - t)
+    return n * steps / (time.process_time() - c)
 
 
 def time_numba(n, field, steps, walls, threads, repeat):
@@ -133,8 +134,10 @@ def time_numba(n, field, steps, walls, threads, repeat):
     best, sub = 0.0, 0.0
     for _ in range(repeat):
         t = time.perf_counter()
+        c = time.process_time()
         res = tracking.track(fld, tracking.WATER, p, **kw)
-        el = time.perf_counter() - t
+        # one thread: CPU time of the process (robust to a shared machine); all threads: wall
+        el = (time.process_time() - c) if threads == 1 else (time.perf_counter() - t)
         best = max(best, n * steps / el)
         sub = float(res.substeps.sum()) / (n * steps)
     return best, sub
@@ -165,7 +168,7 @@ def main(argv=None):
         for n in sizes:
             steps = max(5, int(2e7 // n)) if not args.quick else max(5, int(2e6 // n))
             if walls:
-                steps = max(5, steps // 4)
+                steps = max(5, min(steps, 50))   # 50 ms: wall checks, first impacts
             nps = time_numpy(n, fld, max(2, steps // 10), walls)
             one, sub = time_numba(n, fld, steps, walls, 1, args.repeat)
             allt, _ = time_numba(n, fld, steps, walls, nthreads, args.repeat)

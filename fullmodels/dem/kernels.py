@@ -569,7 +569,7 @@ def _wall_contacts(i, x, v, w, d, m, Ep, nup, wt, wp, wm, tris, spr, incont, cla
     return F0, F1, F2, T0, T1, T2, False
 
 
-@_jit
+@_jit_inline
 def _flow_step(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, d, rho_p,
                midpoint):
     """Exponential (OpenFOAM 'analytical') or exponential-midpoint flow step of particle i.
@@ -657,84 +657,91 @@ def _substeps(i, ns, h, t, x, v, w, d, rho_p, Ep, nup, m, me, I, kind, fp, grid,
     return False
 
 
+BLOCK = 64   # particles advanced together step by step: independent work hides exp/pow latency
+
+
 @_jit
-def _advance_particle(i, nsolid, x, v, w, d, rho_p, Ep, nup, active,
-                      kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
-                      wt, wp, wm, tris, clamp, dt, nsteps, nsub, reach_factor, t0,
-                      record_every, rec_x, rec_v, spr, incont, Fc, Tc,
-                      log, nlog, peakF, exit_id, exit_t, re_max, nsubsteps):
-    """All flow steps of particle i (serial; called in parallel over particles)."""
-    if not active[i]:
-        return
+def _advance_block(i0, i1, nsolid, x, v, w, d, rho_p, Ep, nup, active, kind, fp, grid, law, dp,
+                   flags, cvm, g, Om, rho_f, mu, midpoint, wt, wp, wm, tris, clamp, dt, nsteps,
+                   nsub, reach_factor, t0, record_every, rec_x, rec_v, spr, incont, Fc, Tc, log,
+                   nlog, peakF, exit_id, exit_t, re_max, nsubsteps):
+    """All flow steps of particles i0..i1-1, step by step (serial; blocks run in parallel)."""
     nw = wt.shape[0]
-    R = 0.5 * d[i]
-    m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
-    cv = cvm if (flags & 2) else 0.0
-    me = m + cv * rho_f * math.pi * d[i] ** 3 / 6.0
-    I = 0.1 * m * d[i] * d[i]
     cnt = 0
     for step in range(nsteps):
-        t = t0 + step * dt
-        # within reach of a (non-outlet) wall at the start (gap < path bound over the step)?
-        near = False
-        gone = False
-        if nsolid > 0:
-            sp = math.sqrt(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2)
-            reach = reach_factor * sp * dt + 1e-3 * R
-            for k in range(nw):
-                if wt[k] != W_OUTLET:
-                    if wall_gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)[0] < reach:
-                        near = True
-                        break
-        if not near:
-            # one flow step; redone with sub-steps if it ends in contact
-            xs0, xs1, xs2 = x[i, 0], x[i, 1], x[i, 2]
-            vs0, vs1, vs2 = v[i, 0], v[i, 1], v[i, 2]
-            ws0, ws1, ws2 = w[i, 0], w[i, 1], w[i, 2]
-            ok, Re = _flow_step(i, x, v, w, dt, kind, fp, grid, law, dp, flags, cvm, g, Om,
-                                rho_f, mu, d[i], rho_p[i], midpoint)
-            ex = -1
-            if ok:
-                for k in range(nw):
-                    gk = wall_gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)[0]
-                    if wt[k] == W_OUTLET:
-                        if gk + R < 0.0 and ex < 0:
-                            ex = k
-                    elif gk < 0.0:
-                        near = True
-            if near:
-                x[i, 0], x[i, 1], x[i, 2] = xs0, xs1, xs2
-                v[i, 0], v[i, 1], v[i, 2] = vs0, vs1, vs2
-                w[i, 0], w[i, 1], w[i, 2] = ws0, ws1, ws2
-            else:
-                nsubsteps[i] += 1
-                if not ok:
-                    exit_id[i] = EXIT_FIELD
-                    exit_t[i] = t + dt
-                    gone = True
-                elif ex >= 0:
-                    exit_id[i] = ex
-                    exit_t[i] = t + dt
-                    gone = True
-                elif Re > re_max[i]:
-                    re_max[i] = Re
-        if near:
-            ns = nsub[i]
-            gone = _substeps(i, ns, dt / ns, t, x, v, w, d, rho_p, Ep, nup, m, me, I,
-                             kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
-                             wt, wp, wm, tris, clamp, spr, incont, Fc, Tc, log, nlog, peakF,
-                             exit_id, exit_t, re_max)
-            nsubsteps[i] += ns
-        if gone:
-            active[i] = False
-            break
+        for i in range(i0, i1):
+            if active[i]:
+                gone = False
+                for _once in range(1):   # one pass; "break" ends the step early
+                    R = 0.5 * d[i]
+                    t = t0 + step * dt
+                    # within reach of a (non-outlet) wall at the start (gap < path bound over the step)?
+                    near = False
+                    if nsolid > 0:
+                        sp = math.sqrt(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2)
+                        reach = reach_factor * sp * dt + 1e-3 * R
+                        for k in range(nw):
+                            if wt[k] != W_OUTLET:
+                                if wall_gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)[0] < reach:
+                                    near = True
+                                    break
+                    if not near:
+                        # one flow step; redone with sub-steps if it ends in contact
+                        xs0, xs1, xs2 = x[i, 0], x[i, 1], x[i, 2]
+                        vs0, vs1, vs2 = v[i, 0], v[i, 1], v[i, 2]
+                        ws0, ws1, ws2 = w[i, 0], w[i, 1], w[i, 2]
+                        ok, Re = _flow_step(i, x, v, w, dt, kind, fp, grid, law, dp, flags, cvm, g, Om,
+                                            rho_f, mu, d[i], rho_p[i], midpoint)
+                        ex = -1
+                        if ok:
+                            for k in range(nw):
+                                gk = wall_gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)[0]
+                                if wt[k] == W_OUTLET:
+                                    if gk + R < 0.0 and ex < 0:
+                                        ex = k
+                                elif gk < 0.0:
+                                    near = True
+                        if near:
+                            x[i, 0], x[i, 1], x[i, 2] = xs0, xs1, xs2
+                            v[i, 0], v[i, 1], v[i, 2] = vs0, vs1, vs2
+                            w[i, 0], w[i, 1], w[i, 2] = ws0, ws1, ws2
+                        else:
+                            nsubsteps[i] += 1
+                            if not ok:
+                                exit_id[i] = EXIT_FIELD
+                                exit_t[i] = t + dt
+                                gone = True
+                                break
+                            if ex >= 0:
+                                exit_id[i] = ex
+                                exit_t[i] = t + dt
+                                gone = True
+                                break
+                            if Re > re_max[i]:
+                                re_max[i] = Re
+                            break
+                    m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
+                    cv = cvm if (flags & 2) else 0.0
+                    me = m + cv * rho_f * math.pi * d[i] ** 3 / 6.0
+                    I = 0.1 * m * d[i] * d[i]
+                    ns = nsub[i]
+                    nsubsteps[i] += ns
+                    gone = _substeps(i, ns, dt / ns, t, x, v, w, d, rho_p, Ep, nup, m, me, I,
+                                     kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
+                                     wt, wp, wm, tris, clamp, spr, incont, Fc, Tc, log, nlog, peakF,
+                                     exit_id, exit_t, re_max)
+                    break
+                if gone:
+                    active[i] = False
         cnt += 1
         if cnt == record_every:
             cnt = 0
             r = (step + 1) // record_every
-            for c in range(3):
-                rec_x[r, i, c] = x[i, c]
-                rec_v[r, i, c] = v[i, c]
+            for i in range(i0, i1):
+                if active[i]:
+                    for c in range(3):
+                        rec_x[r, i, c] = x[i, c]
+                        rec_v[r, i, c] = v[i, c]
 
 
 @numba.njit(cache=True, parallel=True)
@@ -751,9 +758,10 @@ def track_independent(x, v, w, d, rho_p, Ep, nup, active,
     for k in range(nw):
         if wt[k] != W_OUTLET:
             nsolid += 1
-    for i in numba.prange(n):
-        _advance_particle(i, nsolid, x, v, w, d, rho_p, Ep, nup, active,
-                          kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
-                          wt, wp, wm, tris, clamp, dt, nsteps, nsub, reach_factor, t0,
-                          record_every, rec_x, rec_v, spr, incont, Fc, Tc,
-                          log, nlog, peakF, exit_id, exit_t, re_max, nsubsteps)
+    nblocks = (n + BLOCK - 1) // BLOCK
+    for b in numba.prange(nblocks):
+        _advance_block(b * BLOCK, min(n, (b + 1) * BLOCK), nsolid, x, v, w, d, rho_p, Ep, nup,
+                       active, kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
+                       wt, wp, wm, tris, clamp, dt, nsteps, nsub, reach_factor, t0,
+                       record_every, rec_x, rec_v, spr, incont, Fc, Tc, log, nlog, peakF,
+                       exit_id, exit_t, re_max, nsubsteps)
