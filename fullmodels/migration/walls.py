@@ -35,7 +35,7 @@ from . import kernels
 
 
 class DuctWallCorrection:
-    def __init__(self, length=2.0, cells=(16, 8, 8), tol=1e-6, mu=1.0):
+    def __init__(self, length=2.0, cells=(16, 8, 8), tol=1e-5, mu=1.0):
         from fullmodels.fem import assembly as asm
         from fullmodels.fem.mesh import BoxMesh
         from fullmodels.fem.stokes import StokesSolver
