@@ -133,6 +133,8 @@ class CampaignResult:
     skipped: list
     failures: dict
     elapsed_s: float
+    setup_s: float = 0.0     # time to start the executor (e.g. a dask LocalCluster)
+    teardown_s: float = 0.0  # time to shut it down
 
     @property
     def complete(self):
@@ -335,6 +337,7 @@ def run_campaign(campaign, out, workers=1, scheduler=None, dask_local=None, resu
         todo.append((k, p))
     skipped = sorted(set(keys) & done)
     ran, failures = [], {}
+    timing = {"setup_s": 0.0, "teardown_s": 0.0}
     bar = _Progress(len(todo), campaign.name, progress)
 
     def finish(key, params, result=None, error=None):
@@ -351,7 +354,7 @@ def run_campaign(campaign, out, workers=1, scheduler=None, dask_local=None, resu
 
     try:
         if scheduler is not None or dask_local is not None:
-            _run_dask(todo, campaign, finish, scheduler, dask_local, max_in_flight)
+            _run_dask(todo, campaign, finish, scheduler, dask_local, max_in_flight, timing)
         elif workers == 0:
             for key, params in todo:
                 try:
@@ -365,14 +368,15 @@ def run_campaign(campaign, out, workers=1, scheduler=None, dask_local=None, resu
     finally:
         bar.close()
     return CampaignResult(out=str(out), keys=keys, ran=ran, skipped=skipped, failures=failures,
-                          elapsed_s=time.perf_counter() - t0)
+                          elapsed_s=time.perf_counter() - t0, setup_s=timing["setup_s"],
+                          teardown_s=timing["teardown_s"])
 
 
 def _run_pool(todo, campaign, finish, workers, max_in_flight):
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     from concurrent.futures.process import BrokenProcessPool
 
-    window = max_in_flight or 2 * workers
+    window = max_in_flight or 4 * workers
     it = iter(todo)
     pending = {}
     with ProcessPoolExecutor(max_workers=workers) as pool:
@@ -405,6 +409,11 @@ def _run_pool(todo, campaign, finish, workers, max_in_flight):
                 submit_next()
 
 
+def _warm(model):
+    import_entry_point(model)
+    return True
+
+
 def _dask():
     try:
         import distributed
@@ -414,8 +423,9 @@ def _dask():
     return distributed
 
 
-def _run_dask(todo, campaign, finish, scheduler, dask_local, max_in_flight):
+def _run_dask(todo, campaign, finish, scheduler, dask_local, max_in_flight, timing=None):
     distributed = _dask()
+    t0 = time.perf_counter()
     cluster = None
     if scheduler is not None:
         client = distributed.Client(scheduler)
@@ -423,15 +433,23 @@ def _run_dask(todo, campaign, finish, scheduler, dask_local, max_in_flight):
     else:
         if int(dask_local) < 1:
             raise ValueError(f"dask_local = {dask_local} must be >= 1")
-        cluster = distributed.LocalCluster(n_workers=int(dask_local), threads_per_worker=1,
-                                           processes=True, dashboard_address=None)
+        import dask
+
+        # hand queued points to workers eagerly: no scheduler round trip between two points
+        with dask.config.set({"distributed.scheduler.worker-saturation": float("inf")}):
+            cluster = distributed.LocalCluster(n_workers=int(dask_local), threads_per_worker=1,
+                                               processes=True, dashboard_address=None)
         client = distributed.Client(cluster)
         nworkers = int(dask_local)
+    # import the model on every worker before timing starts (numba/numpy imports, caches)
+    client.run(_warm, campaign.model)
+    if timing is not None:
+        timing["setup_s"] = time.perf_counter() - t0
     try:
-        window = max_in_flight or 2 * nworkers
+        window = max_in_flight or 4 * nworkers
         it = iter(todo)
         meta = {}
-        ac = distributed.as_completed()
+        ac = distributed.as_completed(with_results=True, raise_errors=False)
 
         def submit_next():
             for key, params in it:
@@ -445,17 +463,19 @@ def _run_dask(todo, campaign, finish, scheduler, dask_local, max_in_flight):
         for _ in range(window):
             if not submit_next():
                 break
-        for fut in ac:
+        for fut, res in ac:
             key, params = meta.pop(fut.key)
-            try:
-                res = fut.result()
-            except Exception as exc:
+            if fut.status == "error" or isinstance(res, BaseException):
+                exc = res if isinstance(res, BaseException) else fut.exception()
                 finish(key, params, error=exc)
             else:
                 finish(key, params, res)
             fut.release()
             submit_next()
     finally:
+        t1 = time.perf_counter()
         client.close()
         if cluster is not None:
             cluster.close()
+        if timing is not None:
+            timing["teardown_s"] = time.perf_counter() - t1

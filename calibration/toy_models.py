@@ -15,6 +15,20 @@ MODEL_VERSION = "toy-1"
 TOY_K = 20.0
 
 
+def _cost(resolution):
+    """Make a point cost something: ``{"sleep": s}`` waits, ``{"spin": s}`` burns CPU for s."""
+    if not resolution:
+        return
+    if resolution.get("sleep"):
+        time.sleep(float(resolution["sleep"]))
+    if resolution.get("spin"):
+        t_end = time.perf_counter() + float(resolution["spin"])
+        x = 0.0
+        while time.perf_counter() < t_end:
+            for i in range(2000):
+                x += math.sin(i)
+
+
 def analytic_v_y(y, z, beta, ca):
     """A synthetic migration field with the square's symmetries (odd in y, even in z):
 
@@ -31,11 +45,11 @@ def analytic_v_y(y, z, beta, ca):
 def analytic_migration(params, resolution=None):
     """run_point for the toy migration campaign: params beta, ca, y, z -> v_y, v_z.
 
-    ``resolution`` = {"sleep": seconds} to make a point cost something (campaign tests).
+    ``resolution`` = {"sleep": seconds} or {"spin": seconds} to make a point cost something
+    (campaign tests, benchmarks).
     Also returns a small array, to exercise the .npz half of records.
     """
-    if resolution and resolution.get("sleep"):
-        time.sleep(float(resolution["sleep"]))
+    _cost(resolution)
     b, c, y, z = (float(params[k]) for k in ("beta", "ca", "y", "z"))
     if resolution and resolution.get("fail_if_y_above") is not None \
             and y > resolution["fail_if_y_above"]:
@@ -60,8 +74,7 @@ def analytic_pump_curves(x):
 
 def analytic_pump(params, resolution=None):
     """run_point for the toy pump campaign: params width_over_a -> the three curves."""
-    if resolution and resolution.get("sleep"):
-        time.sleep(float(resolution["sleep"]))
+    _cost(resolution)
     q, eff, force = analytic_pump_curves(float(params["width_over_a"]))
     return {"Q_over_a3omega": float(q), "efficiency": float(eff),
             "force_coefficient": float(force)}

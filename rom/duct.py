@@ -36,19 +36,28 @@ def duct_velocity(y, z, nterms=200):
     if np.any(np.abs(y) > 0.5 + 1e-12) or np.any(np.abs(z) > 0.5 + 1e-12):
         raise ValueError("duct_velocity: need |y|, |z| <= 1/2 (lengths in units of H)")
     shape = y.shape
-    yf, zf = np.abs(y.ravel()), np.abs(z.ravel())
-    out = np.empty(yf.shape)
-    n = 2.0 * np.arange(nterms) + 1.0
-    sign = np.where(np.arange(nterms) % 2 == 0, 1.0, -1.0)
-    coef = sign / n ** 3
+    # u is symmetric in (y, z): put the coordinate nearer the wall in the cosine and the other in
+    # the cosh, and sum the 1D part in closed form,
+    #   Σ_{n odd} (-1)^((n-1)/2) cos(nπa)/n³ = (π³/32)(1 - 4a²),
+    # so the remaining series decays like exp(-nπ(1/2 - b)): exact symmetry, fast convergence.
+    ay, az = np.abs(y.ravel()), np.abs(z.ravel())
+    a, b = np.maximum(ay, az), np.minimum(ay, az)
+    out = np.empty(a.shape)
+    n_all = 2.0 * np.arange(nterms) + 1.0
+    coef_all = np.where(np.arange(nterms) % 2 == 0, 1.0, -1.0) / n_all ** 3
     chunk = max(1, 2_000_000 // nterms)
-    for s in range(0, yf.size, chunk):
-        yy = yf[s:s + chunk, None]
-        zz = zf[s:s + chunk, None]
-        # cosh(nπz)/cosh(nπ/2) without overflow
-        ratio = np.exp(n * np.pi * (zz - 0.5)) * (1.0 + np.exp(-2.0 * n * np.pi * zz)) \
+    for s in range(0, a.size, chunk):
+        aa = a[s:s + chunk, None]
+        bb = b[s:s + chunk, None]
+        # terms decay like exp(-nπ(1/2 - b)): keep those above 1e-17 (at most nterms)
+        gap = 0.5 - float(bb.max()) if bb.size else 0.5
+        m = nterms if gap <= 0 else min(nterms, int(39.0 / (np.pi * gap) / 2.0) + 2)
+        n, coef = n_all[:m], coef_all[:m]
+        # cosh(nπb)/cosh(nπ/2) without overflow
+        ratio = np.exp(n * np.pi * (bb - 0.5)) * (1.0 + np.exp(-2.0 * n * np.pi * bb)) \
             / (1.0 + np.exp(-n * np.pi))
-        out[s:s + chunk] = ((1.0 - ratio) * np.cos(n * np.pi * yy)) @ coef
+        out[s:s + chunk] = (np.pi ** 3 / 32.0) * (1.0 - 4.0 * aa[:, 0] ** 2) \
+            - (ratio * np.cos(n * np.pi * aa)) @ coef
     return (48.0 / np.pi ** 3) * out.reshape(shape) / _mean_factor(nterms)
 
 

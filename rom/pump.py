@@ -78,9 +78,14 @@ def _check_fixed(art, radius, height, extrapolate):
 
 
 def _eval(art, name, x):
-    p = art.params
+    """Clenshaw evaluation of sum c_k T_k(unit(ln x))."""
     c = art.arrays[f"coef_{name}"]
-    return cheb_vander(to_unit(np.log(x), *p["log_x_range"]), len(c) - 1) @ c
+    u = to_unit(np.log(x), *art.params["log_x_range"])
+    b1 = np.zeros_like(u)
+    b2 = np.zeros_like(u)
+    for ck in c[:0:-1]:
+        b1, b2 = 2.0 * u * b1 - b2 + ck, b1
+    return u * b1 - b2 + c[0]
 
 
 def pump_flow_rate(design, width, radius, frequency, height=None, viscosity=1e-3,
