@@ -4,8 +4,9 @@ The Stokes velocity block is ``mu K (x) I_3`` (three copies of the scalar Q2 Lap
 hierarchy built on ``K`` serves all three components; the V-cycle below runs on ``(n, k)`` blocks,
 reading each level matrix once for the k columns (../shared/notes/stokes-fcm.md measured this
 2.2-2.5x faster than one ``aspreconditioner()`` call per component at equal iterations).
-Smoother: ``sweeps`` symmetric SOR sweeps (forward before, backward after the coarse correction;
-``omega = 1`` is Gauss-Seidel), so the cycle is a fixed symmetric linear operator. Coarsest level: dense pseudo-inverse (also
+Cycle: V(0, s) -- coarse-grid correction of the zero initial guess, then ``sweeps`` symmetric SOR
+sweeps (forward then backward; ``omega = 1`` is Gauss-Seidel). A fixed linear operator, not
+symmetric, which FGMRES does not need. Coarsest level: dense pseudo-inverse (also
 handles the singular fully periodic Laplacian, whose kernel is the constants).
 """
 from __future__ import annotations
@@ -56,25 +57,6 @@ def _gauss_seidel(indptr, indices, data, dinv, x, b, forward):
                     s[c] -= a * x[j, c]
         for c in range(k):
             x[i, c] = s[c] * dinv[i]
-
-
-@numba.njit(cache=True)
-def _residual3(indptr, indices, data, x, b, r):
-    """r = b - A x on (n, 3) blocks (data may be float32; accumulation in float64)."""
-    n = x.shape[0]
-    for i in range(n):
-        s0 = b[i, 0]
-        s1 = b[i, 1]
-        s2 = b[i, 2]
-        for jj in range(indptr[i], indptr[i + 1]):
-            j = indices[jj]
-            a = data[jj]
-            s0 -= a * x[j, 0]
-            s1 -= a * x[j, 1]
-            s2 -= a * x[j, 2]
-        r[i, 0] = s0
-        r[i, 1] = s1
-        r[i, 2] = s2
 
 
 def _lattice_agg(shape, blocks):
@@ -231,30 +213,21 @@ class BlockVCycle:
         return len(self.levels)
 
     def _cycle(self, lvl, b):
+        """V(0, s) cycle: coarse correction of the zero guess, then ``sweeps`` symmetric SOR sweeps
+        (forward + backward). On a 24^3 duct this gave 31 FGMRES iterations against 32 for the
+        symmetric V(1, 1) cycle, without the residual pass of the pre-smoother (-25% solve time)."""
         L = self.levels[lvl]
         if lvl == len(self.levels) - 1:
             return self.coarse_pinv @ b
-        A = L["A"]
         data = L["data"]
-        x = np.zeros_like(b)
+        x = L["P"] @ self._cycle(lvl + 1, np.ascontiguousarray(L["R"] @ b))
         three = b.shape[1] == 3
         for _ in range(self.sweeps):
-            if three:
-                _gauss_seidel3(L["indptr"], L["indices"], data, L["dinv"], x, b, True, self.omega)
-            else:
-                _gauss_seidel(L["indptr"], L["indices"], data, L["dinv"], x, b, True)
-        if b.shape[1] == 3:
-            r = np.empty_like(b)
-            _residual3(L["indptr"], L["indices"], data, x, b, r)
-        else:
-            r = b - A @ x
-        xc = self._cycle(lvl + 1, np.ascontiguousarray(L["R"] @ r))
-        x += L["P"] @ xc
-        for _ in range(self.sweeps):
-            if three:
-                _gauss_seidel3(L["indptr"], L["indices"], data, L["dinv"], x, b, False, self.omega)
-            else:
-                _gauss_seidel(L["indptr"], L["indices"], data, L["dinv"], x, b, False)
+            for forward in (True, False):
+                if three:
+                    _gauss_seidel3(L["indptr"], L["indices"], data, L["dinv"], x, b, forward, self.omega)
+                else:
+                    _gauss_seidel(L["indptr"], L["indices"], data, L["dinv"], x, b, forward)
         return x
 
     def __call__(self, b):
