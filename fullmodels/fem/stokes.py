@@ -98,9 +98,13 @@ class StokesSolver:
     schur_iterations : Chebyshev-Jacobi iterations approximating ``M_p^{-1}`` in the Schur block
         (0: lumped mass only). With an exact velocity solve on a 10^3 duct, lumped mass needed 34
         iterations, 5 Chebyshev steps 18-20, the exact M_p^{-1} 15.
-    aggregation : ``"lattice"`` (3x3x3 node aggregates on the first AMG level, see
-        :func:`~fullmodels.fem.amg.lattice_aggregation`) or ``"standard"`` (pyamg's default).
-    amg_kwargs : extra arguments to :func:`pyamg.smoothed_aggregation_solver`.
+    aggregation : ``"lattice"`` (geometric aggregates on every AMG level: 3x3x3 Q2 nodes, then
+        ``lattice_coarse_block``^3 aggregates, semi-coarsening across anisotropic cells; see
+        :func:`~fullmodels.fem.amg.lattice_aggregation`) or ``"standard"`` (pyamg's
+        ``smoothed_aggregation_solver`` with its defaults).
+    lattice_coarse_block : aggregates per axis merged on levels >= 1 of the lattice hierarchy.
+    amg_kwargs : extra arguments to :class:`~fullmodels.fem.amg.BlockVCycle` (``sweeps``, ``omega``
+        (default 1.3 here), ``single``, ``max_coarse``) and, with ``"standard"``, to pyamg.
 
     Attributes: ``timings`` (``assembly``, ``amg_setup`` in s), ``n_unknowns`` (velocity unknowns
     after wall elimination + pressure vertices), ``free`` (indices of the non-wall Q2 nodes).
@@ -113,6 +117,8 @@ class StokesSolver:
         self.tol = _positive("tol", tol, upper=1.0)
         self.maxiter = int(_positive("maxiter", maxiter, integer=True))
         self.restart = int(_positive("restart", restart, integer=True))
+        if aggregation not in ("lattice", "standard"):
+            raise ValueError(f"aggregation = {aggregation!r} is invalid; must be 'lattice' or 'standard'")
         self.timings = {}
         t0 = time.perf_counter()
         self.free = mesh.free_nodes()
@@ -177,8 +183,6 @@ class StokesSolver:
         if aggregation == "lattice":
             kw.setdefault("aggregates", lattice_aggregation(mesh, coarse_block=lattice_coarse_block,
                                                             max_coarse=kw.get("max_coarse", 400)))
-        elif aggregation != "standard":
-            raise ValueError(f"aggregation = {aggregation!r} is invalid; must be 'lattice' or 'standard'")
         from threadpoolctl import threadpool_limits
 
         with threadpool_limits(limits=1, user_api="blas"):   # BLAS threads only spin on 2 shared cores
