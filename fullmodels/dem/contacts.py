@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Material", "MATERIALS", "Plane", "Cylinder", "TriangleSurface", "Outlet", "read_stl",
+__all__ = ["Material", "MATERIALS", "ParticleContact", "WallContact", "Plane", "Cylinder", "TriangleSurface", "Outlet", "read_stl",
            "rayleigh_time_step", "hertz_impact", "beta_from_restitution", "restitution_obtained",
            "beta_for_clamped", "effective_moduli"]
 
@@ -184,6 +184,22 @@ class WallContact:
     material: Material = MATERIALS["steel-seed001"]
     restitution: float = 0.48
     friction: float = 0.16
+    rolling_friction: float = 0.01
+
+    def __post_init__(self):
+        beta_from_restitution(self.restitution)
+        if self.friction < 0 or self.rolling_friction < 0:
+            raise ValueError(f"friction coefficients must be >= 0, got {self.friction}, "
+                             f"{self.rolling_friction}")
+
+
+@dataclass(frozen=True)
+class ParticleContact:
+    """Particle–particle pair coefficients (seed 001 Table 3: e = 0.45, mu = 0.28, mu_r = 0.01);
+    the elastic moduli come from the particles' own materials."""
+
+    restitution: float = 0.45
+    friction: float = 0.28
     rolling_friction: float = 0.01
 
     def __post_init__(self):

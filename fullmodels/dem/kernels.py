@@ -426,12 +426,13 @@ def wall_gap(wt, wp, tris, x0, x1, x2, R):
 
 @_jit
 def hertz_mindlin(delta, n0, n1, n2, vr0, vr1, vr2, wr0, wr1, wr2, R, m, Es, Gs, beta, mu_s,
-                  mu_r, clamp, h, spr):
+                  mu_r, clamp, h, spr, Rl, Ii):
     """Hertz-Mindlin (seed 001 eqs. 5-6; LIGGGHTS normal_model_hertz): vr = relative velocity of
     the particle's contact point to the other body, wr = relative spin, n from other body to
     particle. Fn = 4/3 E* sqrt(R*) delta^1.5 - gamma_n v_n, gamma_n = -2 sqrt(5/6) beta sqrt(Sn m*),
     Sn = 2 E* sqrt(R* delta); tangential spring kt = 8 G* sqrt(R* delta), same damping form, Coulomb
-    cap |Ft| <= mu |Fn|; rolling friction (CDT) M_r = -mu_r R* |Fn| w_rel/|w_rel|."""
+    cap |Ft| <= mu |Fn|; rolling friction (CDT) M_r = -mu_r R* |Fn| w_rel/|w_rel|. R = R*, m = m*;
+    Rl = lever arm (radius of this particle), Ii = its moment of inertia."""
     sq = math.sqrt(R * delta)
     vn = vr0 * n0 + vr1 * n1 + vr2 * n2
     Sn = 2.0 * Es * sq
@@ -481,14 +482,14 @@ def hertz_mindlin(delta, n0, n1, n2, vr0, vr1, vr2, wr0, wr1, wr2, R, m, Es, Gs,
     F1 = Fn * n1 + ft1
     F2 = Fn * n2 + ft2
     # torque of the tangential force about the centre: (-R n) x Ft
-    T0 = -R * (n1 * ft2 - n2 * ft1)
-    T1 = -R * (n2 * ft0 - n0 * ft2)
-    T2 = -R * (n0 * ft1 - n1 * ft0)
+    T0 = -Rl * (n1 * ft2 - n2 * ft1)
+    T1 = -Rl * (n2 * ft0 - n0 * ft2)
+    T2 = -Rl * (n0 * ft1 - n1 * ft0)
     wn = math.sqrt(wr0 * wr0 + wr1 * wr1 + wr2 * wr2)
     if mu_r > 0.0 and wn > 0.0:
         Mr = mu_r * R * abs(Fn)
         # do not reverse the spin within one step: |M_r| h <= I |w_rel|
-        Imax = 0.1 * m * (2 * R) ** 2 * wn / h
+        Imax = Ii * wn / h
         if Mr > Imax:
             Mr = Imax
         T0 -= Mr * wr0 / wn
@@ -554,7 +555,7 @@ def _wall_contacts(i, x, v, w, d, m, Ep, nup, wt, wp, wm, tris, spr, incont, cla
             nlog[i] = c + 1
         f0, f1, f2, t0, t1, t2, fn = hertz_mindlin(
             delta, n0, n1, n2, vr0, vr1, vr2, w[i, 0] - ow0, w[i, 1] - ow1, w[i, 2] - ow2,
-            R, m, Es, Gs, wm[k, 2], wm[k, 3], wm[k, 4], clamp, h, spr[i, k])
+            R, m, Es, Gs, wm[k, 2], wm[k, 3], wm[k, 4], clamp, h, spr[i, k], R, 0.1 * m * d * d)
         c = nlog[i] - 1
         if c < K and fn > log[i, c, 4]:
             log[i, c, 4] = fn
@@ -765,3 +766,262 @@ def track_independent(x, v, w, d, rho_p, Ep, nup, active,
                        wt, wp, wm, tris, clamp, dt, nsteps, nsub, reach_factor, t0,
                        record_every, rec_x, rec_v, spr, incont, Fc, Tc, log, nlog, peakF,
                        exit_id, exit_t, re_max, nsubsteps)
+
+
+# ------------------------------------------------------------------------------------------
+# optional particle-particle contacts: cell list, pair forces, step-synchronous driver
+# ------------------------------------------------------------------------------------------
+
+@_jit
+def build_cells(x, active, cell):
+    """Counting-sort cell list of the active particles on a uniform grid of spacing >= ``cell``
+    (enlarged so that the grid has at most ~4n + 64 cells). Returns (origin, cell, dims, start,
+    order): particles of cell c are order[start[c]:start[c + 1]]."""
+    n = x.shape[0]
+    lo = np.full(3, np.inf)
+    hi = np.full(3, -np.inf)
+    for i in range(n):
+        if active[i]:
+            for c in range(3):
+                lo[c] = min(lo[c], x[i, c])
+                hi[c] = max(hi[c], x[i, c])
+    if not lo[0] <= hi[0]:
+        lo[:] = 0.0
+        hi[:] = 0.0
+    h = cell
+    while True:
+        dims = np.empty(3, np.int64)
+        for c in range(3):
+            dims[c] = int((hi[c] - lo[c]) / h) + 1
+        if dims[0] * dims[1] * dims[2] <= 4 * n + 64:
+            break
+        h *= 1.5
+    ncell = dims[0] * dims[1] * dims[2]
+    key = np.full(n, -1, np.int64)
+    start = np.zeros(ncell + 1, np.int64)
+    for i in range(n):
+        if active[i]:
+            ix = min(int((x[i, 0] - lo[0]) / h), dims[0] - 1)
+            iy = min(int((x[i, 1] - lo[1]) / h), dims[1] - 1)
+            iz = min(int((x[i, 2] - lo[2]) / h), dims[2] - 1)
+            key[i] = ix + dims[0] * (iy + dims[1] * iz)
+            start[key[i] + 1] += 1
+    for c in range(ncell):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    order = np.empty(max(1, start[ncell]), np.int64)
+    for i in range(n):
+        if key[i] >= 0:
+            order[fill[key[i]]] = i
+            fill[key[i]] += 1
+    return lo, h, dims, start, order
+
+
+@_jit
+def count_overlaps(x, d, active):
+    """Number of overlapping pairs via the cell list (tested against brute force)."""
+    lo, hc, dims, start, order = build_cells(x, active, 2 * 0.5 * d.max())
+    n = x.shape[0]
+    cnt = 0
+    for i in range(n):
+        if not active[i]:
+            continue
+        ix = min(int((x[i, 0] - lo[0]) / hc), dims[0] - 1)
+        iy = min(int((x[i, 1] - lo[1]) / hc), dims[1] - 1)
+        iz = min(int((x[i, 2] - lo[2]) / hc), dims[2] - 1)
+        for cz in range(max(0, iz - 1), min(dims[2], iz + 2)):
+            for cy in range(max(0, iy - 1), min(dims[1], iy + 2)):
+                for cx in range(max(0, ix - 1), min(dims[0], ix + 2)):
+                    c = cx + dims[0] * (cy + dims[1] * cz)
+                    for q in range(start[c], start[c + 1]):
+                        j = order[q]
+                        if j > i:
+                            dd = ((x[i, 0] - x[j, 0]) ** 2 + (x[i, 1] - x[j, 1]) ** 2
+                                  + (x[i, 2] - x[j, 2]) ** 2)
+                            if dd < (0.5 * (d[i] + d[j])) ** 2:
+                                cnt += 1
+    return cnt
+
+
+@_jit
+def _pp_force(i, x, v, w, d, rho_p, Ep, nup, active, lo, hc, dims, start, order, ppm, clamp,
+              h, partner, pspr, t, log, nlog, peakF, nw):
+    """Hertz-Mindlin force and torque on particle i from its overlapping neighbours. Each particle
+    keeps its own spring per partner (slots); the pair springs stay equal and opposite."""
+    Ri = 0.5 * d[i]
+    mi = rho_p[i] * math.pi * d[i] ** 3 / 6.0
+    Ii = 0.1 * mi * d[i] * d[i]
+    F0 = F1 = F2 = T0 = T1 = T2 = 0.0
+    K = partner.shape[1]
+    KL = log.shape[1]
+    touched = 0
+    ix = min(max(int((x[i, 0] - lo[0]) / hc), 0), dims[0] - 1)
+    iy = min(max(int((x[i, 1] - lo[1]) / hc), 0), dims[1] - 1)
+    iz = min(max(int((x[i, 2] - lo[2]) / hc), 0), dims[2] - 1)
+    for cz in range(max(0, iz - 1), min(dims[2], iz + 2)):
+        for cy in range(max(0, iy - 1), min(dims[1], iy + 2)):
+            for cx in range(max(0, ix - 1), min(dims[0], ix + 2)):
+                c = cx + dims[0] * (cy + dims[1] * cz)
+                for q in range(start[c], start[c + 1]):
+                    j = order[q]
+                    if j == i or not active[j]:
+                        continue
+                    dx0 = x[i, 0] - x[j, 0]
+                    dx1 = x[i, 1] - x[j, 1]
+                    dx2 = x[i, 2] - x[j, 2]
+                    dist = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2)
+                    Rj = 0.5 * d[j]
+                    delta = Ri + Rj - dist
+                    if delta <= 0.0 or dist == 0.0:
+                        continue
+                    n0, n1, n2 = dx0 / dist, dx1 / dist, dx2 / dist    # from j to i
+                    mj = rho_p[j] * math.pi * d[j] ** 3 / 6.0
+                    Rs = Ri * Rj / (Ri + Rj)
+                    ms = mi * mj / (mi + mj)
+                    Es = 1.0 / ((1 - nup[i] ** 2) / Ep[i] + (1 - nup[j] ** 2) / Ep[j])
+                    Gs = 1.0 / (2 * (2 - nup[i]) * (1 + nup[i]) / Ep[i]
+                                + 2 * (2 - nup[j]) * (1 + nup[j]) / Ep[j])
+                    # contact-point velocities: v_i + w_i x (-Ri n) - (v_j + w_j x (Rj n))
+                    vr0 = (v[i, 0] - Ri * (w[i, 1] * n2 - w[i, 2] * n1)
+                           - v[j, 0] - Rj * (w[j, 1] * n2 - w[j, 2] * n1))
+                    vr1 = (v[i, 1] - Ri * (w[i, 2] * n0 - w[i, 0] * n2)
+                           - v[j, 1] - Rj * (w[j, 2] * n0 - w[j, 0] * n2))
+                    vr2 = (v[i, 2] - Ri * (w[i, 0] * n1 - w[i, 1] * n0)
+                           - v[j, 2] - Rj * (w[j, 0] * n1 - w[j, 1] * n0))
+                    slot = -1
+                    free = -1
+                    for s in range(K):
+                        if partner[i, s] == j:
+                            slot = s
+                            break
+                        if free < 0 and partner[i, s] < 0:
+                            free = s
+                    if slot < 0:
+                        if free < 0:
+                            continue    # more than K simultaneous contacts: ignored (documented)
+                        slot = free
+                        partner[i, slot] = j
+                        pspr[i, slot, 0] = pspr[i, slot, 1] = pspr[i, slot, 2] = 0.0
+                        vn = vr0 * n0 + vr1 * n1 + vr2 * n2
+                        cl = nlog[i]
+                        if cl < KL:
+                            log[i, cl, 0] = t
+                            log[i, cl, 1] = nw
+                            log[i, cl, 2] = -vn
+                            log[i, cl, 3] = math.sqrt(max(vr0 * vr0 + vr1 * vr1 + vr2 * vr2
+                                                          - vn * vn, 0.0))
+                            log[i, cl, 4] = 0.0
+                        nlog[i] = cl + 1
+                    touched |= 1 << slot
+                    f0, f1, f2, t0, t1, t2, fn = hertz_mindlin(
+                        delta, n0, n1, n2, vr0, vr1, vr2, w[i, 0] - w[j, 0], w[i, 1] - w[j, 1],
+                        w[i, 2] - w[j, 2], Rs, ms, Es, Gs, ppm[0], ppm[1], ppm[2], clamp, h,
+                        pspr[i, slot], Ri, Ii)
+                    if fn > peakF[i]:
+                        peakF[i] = fn
+                    F0 += f0
+                    F1 += f1
+                    F2 += f2
+                    T0 += t0
+                    T1 += t1
+                    T2 += t2
+    for s in range(K):
+        if partner[i, s] >= 0 and not (touched >> s) & 1:
+            partner[i, s] = -1
+    return F0, F1, F2, T0, T1, T2
+
+
+@_jit
+def _flow_step_call(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, d,
+                    rho_p, midpoint):
+    return _flow_step(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, d,
+                      rho_p, midpoint)
+
+
+@numba.njit(cache=True, parallel=True)
+def track_pairs(x, v, w, d, rho_p, Ep, nup, active,
+                kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
+                wt, wp, wm, tris, clamp, dt, nsteps, nsub_all, t0,
+                record_every, rec_x, rec_v, spr, incont, Fc, Tc,
+                log, nlog, peakF, exit_id, exit_t, re_max, nsubsteps, ppm, partner, pspr):
+    """Step-synchronous driver with particle-particle contacts: every particle takes ``nsub_all``
+    velocity-Verlet sub-steps per flow step; the cell list is rebuilt every sub-step."""
+    n = x.shape[0]
+    nw = wt.shape[0]
+    h = dt / nsub_all
+    Fn = np.zeros((n, 6))
+    leave = np.zeros(n, np.bool_)
+    cell = d.max()
+    for step in range(nsteps):
+        for s in range(nsub_all):
+            ts = t0 + step * dt + s * h
+            for i in numba.prange(n):
+                if not active[i]:
+                    continue
+                m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
+                me = m + (cvm if (flags & F_VMASS) else 0.0) * rho_f * math.pi * d[i] ** 3 / 6.0
+                I = 0.1 * m * d[i] * d[i]
+                for c in range(3):
+                    v[i, c] += 0.5 * h * Fc[i, c] / me
+                    w[i, c] += 0.5 * h * Tc[i, c] / I
+                ok, Re = _flow_step_call(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g,
+                                         Om, rho_f, mu, d[i], rho_p[i], midpoint)
+                nsubsteps[i] += 1
+                if not ok:
+                    exit_id[i] = EXIT_FIELD
+                    exit_t[i] = ts + h
+                    leave[i] = True
+                elif Re > re_max[i]:
+                    re_max[i] = Re
+            for i in range(n):
+                if leave[i]:
+                    active[i] = False
+                    leave[i] = False
+            lo, hc, dims, start, order = build_cells(x, active, cell)
+            for i in numba.prange(n):
+                if not active[i]:
+                    continue
+                f0, f1, f2, t0_, t1_, t2_ = _pp_force(i, x, v, w, d, rho_p, Ep, nup, active, lo,
+                                                      hc, dims, start, order, ppm, clamp, h,
+                                                      partner, pspr, ts + h, log, nlog, peakF,
+                                                      nw)
+                m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
+                if nw > 0:
+                    g0, g1, g2, u0, u1, u2, ex = _wall_contacts(
+                        i, x, v, w, d[i], m, Ep, nup, wt, wp, wm, tris, spr, incont, clamp, h,
+                        ts + h, log, nlog, peakF, exit_id)
+                    if ex:
+                        exit_t[i] = ts + h
+                        leave[i] = True
+                    f0 += g0
+                    f1 += g1
+                    f2 += g2
+                    t0_ += u0
+                    t1_ += u1
+                    t2_ += u2
+                Fn[i, 0], Fn[i, 1], Fn[i, 2] = f0, f1, f2
+                Fn[i, 3], Fn[i, 4], Fn[i, 5] = t0_, t1_, t2_
+            for i in numba.prange(n):
+                if not active[i]:
+                    continue
+                if leave[i]:
+                    continue
+                m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
+                me = m + (cvm if (flags & F_VMASS) else 0.0) * rho_f * math.pi * d[i] ** 3 / 6.0
+                I = 0.1 * m * d[i] * d[i]
+                for c in range(3):
+                    Fc[i, c] = Fn[i, c]
+                    Tc[i, c] = Fn[i, 3 + c]
+                    v[i, c] += 0.5 * h * Fc[i, c] / me
+                    w[i, c] += 0.5 * h * Tc[i, c] / I
+            for i in range(n):
+                if leave[i]:
+                    active[i] = False
+                    leave[i] = False
+        if (step + 1) % record_every == 0:
+            r = (step + 1) // record_every
+            for i in range(n):
+                if active[i]:
+                    for c in range(3):
+                        rec_x[r, i, c] = x[i, c]
+                        rec_v[r, i, c] = v[i, c]

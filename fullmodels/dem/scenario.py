@@ -1,7 +1,8 @@
 """TOML tracking scenarios (stdlib ``tomllib``): fluid, field, particles, walls, forces, run length.
 
 A scenario has the tables ``[run]``, ``[fluid]``, ``[field]``, ``[forces]``, one or more
-``[[particles]]`` groups and optional ``[[walls]]``. Unknown keys are errors (so typos do not pass
+``[[particles]]`` groups, optional ``[[walls]]`` and optional ``[particle_contacts]``
+(restitution, friction, rolling_friction, max_contacts: switches on particle–particle contacts). Unknown keys are errors (so typos do not pass
 silently); every error is a one-line ``ValueError`` naming the table, key and accepted values.
 Paths (STL, VTK, NPZ) are relative to the scenario file. See ``examples/*.toml``.
 """
@@ -237,7 +238,8 @@ def _walls(items, base):
 
 def parse_scenario(doc, base=Path(".")):
     """Build a :class:`Scenario` from a parsed TOML document (a dict)."""
-    _check_keys(doc, {"run", "fluid", "field", "forces", "particles", "walls"}, "file")
+    _check_keys(doc, {"run", "fluid", "field", "forces", "particles", "walls",
+                      "particle_contacts"}, "file")
     run = doc.get("run", {})
     _check_keys(run, RUN_KEYS, "[run]")
     fo = doc.get("forces", {})
@@ -267,6 +269,16 @@ def parse_scenario(doc, base=Path(".")):
         frame_omega=_vec(fo, "frame_omega", "[forces]", (0, 0, 0)),
         cvm=_num(fo, "cvm", "[forces]", 0.5, lo=0.0, hi=1.0),
     )
+    if "particle_contacts" in doc:
+        pc = doc["particle_contacts"]
+        _check_keys(pc, {"restitution", "friction", "rolling_friction", "max_contacts"},
+                    "[particle_contacts]")
+        options["particle_contacts"] = C.ParticleContact(
+            _num(pc, "restitution", "[particle_contacts]", 0.45, lo=1e-6, hi=1.0),
+            _num(pc, "friction", "[particle_contacts]", 0.28, lo=0.0),
+            _num(pc, "rolling_friction", "[particle_contacts]", 0.01, lo=0.0))
+        options["max_pair_contacts"] = int(_num(pc, "max_contacts", "[particle_contacts]", 12,
+                                                lo=1, hi=30))
     if "threads" in run:
         options["threads"] = int(_num(run, "threads", "[run]", lo=1))
     if options["scheme"] not in ("analytic", "midpoint"):

@@ -217,7 +217,8 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
           forces=_forces.DEFAULT_FORCES, gravity=(0.0, 0.0, -9.81), frame_omega=(0.0, 0.0, 0.0),
           cvm=0.5, walls=(), record_every=1, scheme="analytic", contact_fraction=0.18,
           clamp_normal=True, restitution_mode="input", reach_factor=2.0, max_impacts=8,
-          max_substeps=200000, threads=None, check_re_range=False):
+          max_substeps=200000, threads=None, check_re_range=False, particle_contacts=None,
+          max_pair_contacts=12):
     """Track ``particles`` through field ``fld`` for ``t_end`` seconds with flow step ``dt``.
 
     ``drag``: a registered law (:mod:`fullmodels.dem.drag`); ``forces``: names from
@@ -226,7 +227,10 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     ``Cylinder``, ``TriangleSurface`` or ``Outlet``. Contacts are sub-stepped at
     ``contact_fraction`` times the Rayleigh step. ``scheme``: ``"analytic"`` (exponential, first
     order, OpenFOAM) or ``"midpoint"`` (exponential midpoint, second order). The particles object is
-    not modified. Returns a :class:`TrackResult`.
+    not modified. ``particle_contacts`` (a :class:`~fullmodels.dem.contacts.ParticleContact`)
+    switches on particle–particle Hertz–Mindlin contacts with a cell list; then every particle is
+    sub-stepped at the contact step all the time (step-synchronous driver), which is much slower.
+    Returns a :class:`TrackResult`.
     """
     from . import kernels as K
     import numba
@@ -255,7 +259,7 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     walls = tuple(walls)
     wt, wp, wm, tris, names = _wall_arrays(walls, particles, restitution_mode)
     n = particles.n
-    if len(walls) and np.any(wt != K.W_OUTLET):
+    if particle_contacts is not None or (len(walls) and np.any(wt != K.W_OUTLET)):
         dtc = contact_time_step(particles, contact_fraction)
         nsub = np.maximum(1, np.ceil(dt / dtc - 1e-9)).astype(np.int64)
         if nsub.max() > max_substeps:
@@ -296,12 +300,29 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     if threads is not None:
         numba.set_num_threads(int(threads))
     try:
-        K.track_independent(x, v, w, particles.d, particles.rho, particles.E, particles.nu, active,
-                            kind, fp, grid, law.law_id, dp, flags, float(cvm), g, Om,
-                            float(fluid.rho), float(fluid.mu), scheme == "midpoint",
-                            wt, wp, wm, tris, bool(clamp_normal), float(dt), nsteps, nsub,
-                            float(reach_factor), 0.0, record_every, rec_x, rec_v, spr, incont, Fc,
-                            Tc, log, nlog, peakF, exit_id, exit_t, re_max, nss)
+        if particle_contacts is None:
+            K.track_independent(x, v, w, particles.d, particles.rho, particles.E, particles.nu,
+                                active, kind, fp, grid, law.law_id, dp, flags, float(cvm), g, Om,
+                                float(fluid.rho), float(fluid.mu), scheme == "midpoint",
+                                wt, wp, wm, tris, bool(clamp_normal), float(dt), nsteps, nsub,
+                                float(reach_factor), 0.0, record_every, rec_x, rec_v, spr, incont,
+                                Fc, Tc, log, nlog, peakF, exit_id, exit_t, re_max, nss)
+        else:
+            pc = particle_contacts
+            beta = (_c.beta_for_clamped(pc.restitution) if restitution_mode == "effective"
+                    else _c.beta_from_restitution(pc.restitution))
+            ppm = np.array([beta, pc.friction, pc.rolling_friction])
+            if not (1 <= max_pair_contacts <= 30):
+                raise ValueError(f"max_pair_contacts must be in [1, 30], got {max_pair_contacts}")
+            partner = np.full((n, int(max_pair_contacts)), -1, np.int64)
+            pspr = np.zeros((n, int(max_pair_contacts), 3))
+            K.track_pairs(x, v, w, particles.d, particles.rho, particles.E, particles.nu, active,
+                          kind, fp, grid, law.law_id, dp, flags, float(cvm), g, Om,
+                          float(fluid.rho), float(fluid.mu), scheme == "midpoint",
+                          wt, wp, wm, tris, bool(clamp_normal), float(dt), nsteps,
+                          int(nsub.max()), 0.0, record_every, rec_x, rec_v, spr, incont, Fc, Tc,
+                          log, nlog, peakF, exit_id, exit_t, re_max, nss, ppm, partner, pspr)
+            names = list(names) + ["particle"]
     finally:
         numba.set_num_threads(old)
     final = Particles(x, v, w, particles.d.copy(), particles.rho.copy(), particles.E.copy(),

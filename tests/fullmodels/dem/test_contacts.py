@@ -196,3 +196,50 @@ def test_outlet_exit_and_residence_time():
     s = res.ensemble()
     assert s["exits"] == {"bottom": 1, "inside": 1}
     assert np.all(np.isnan(res.positions[-1, 0]))
+
+
+def _pair(mat, R, v, e, fraction=0.05, t_contact=150e-6, offset=(0.0, 0.0)):
+    p = Particles.create([[-R - 1e-9, 0, 0], [R + 1e-9, offset[0], offset[1]]], diameter=2 * R,
+                         density=mat.rho, velocity=[[v, 0, 0], [-v, 0, 0]], material=mat)
+    dtc = fraction * C.rayleigh_time_step(R, mat)
+    n = int(math.ceil(t_contact / dtc))
+    res = track(fields.Uniform(), VACUUM, p, forces=(), dt=dtc, t_end=n * dtc,
+                contact_fraction=fraction, particle_contacts=C.ParticleContact(e, 0.0, 0.0))
+    return res, dtc
+
+
+def test_particle_pair_chung_ooi_test1():
+    # Chung & Ooi (2011) test 1: glass spheres R = 10 mm, E = 48 GPa, nu = 0.2, rho = 2800 at
+    # +-10 m/s; Hertz: delta_max = 274.1 um, F_max = 10.70 kN, t_c = 40.34 us (notes section 3).
+    # Tolerance 0.2 % (overlap, force), 2 sub-steps (duration); momentum conserved to round-off.
+    res, dtc = _pair(C.MATERIALS["glass-chung-ooi"], 0.01, 10.0, 1.0)
+    gap = res.positions[:, 1, 0] - res.positions[:, 0, 0] - 0.02
+    assert -gap.min() == pytest.approx(274.1e-6, rel=2e-3)
+    np.testing.assert_allclose(res.peak_force, 10.70e3, rtol=2e-3)
+    assert abs((gap < 0).sum() * dtc - 40.34e-6) < 2 * dtc
+    np.testing.assert_allclose(res.final.v[:, 0], [-10.0, 10.0], rtol=1e-3)
+    assert abs(res.final.v[:, 0].sum()) < 1e-9
+    assert res.n_impacts.tolist() == [1, 1] and res.particle_summary()[0]["impacts"][0][
+        "wall"] == "particle"
+
+
+def test_particle_pair_restitution_clamped():
+    # seed 001 particle-particle e = 0.45 (rubber, G = 21.3 MPa): clamped model gives back the
+    # e of the dimensionless clamped impact (restitution_obtained), not 0.45
+    res, _ = _pair(C.MATERIALS["rubber-seed001"], 1e-3, 1.0, 0.45, fraction=0.02,
+                   t_contact=300e-6)
+    e = (res.final.v[1, 0] - res.final.v[0, 0]) / 2.0
+    assert e == pytest.approx(C.restitution_obtained(C.beta_from_restitution(0.45)), abs=3e-3)
+    assert e > 0.47
+
+
+def test_cell_list_matches_brute_force():
+    from scipy.spatial.distance import pdist
+
+    from fullmodels.dem import kernels
+
+    rng = np.random.default_rng(3)
+    for n, dia in ((500, 0.08), (3000, 0.03)):
+        x = rng.uniform(0, 1, (n, 3))
+        d = np.full(n, dia)
+        assert kernels.count_overlaps(x, d, np.ones(n, bool)) == int((pdist(x) < dia).sum())
