@@ -417,17 +417,19 @@ def fit_campaign(records, out, spec, **hyper):
                                     campaign_hash=records_hash(records))
 
 
-def migration_plan(betas, cas, n_positions, seed=0, position_max=0.95):
+def migration_plan(betas, cas, n_positions, seed=0, position_max=0.95,
+                   diagonal=(0.1, 0.5, 0.95)):
     """Points (beta, ca, y, z): every (β, Ca_e) of the two lists times ``n_positions`` scrambled
-    Sobol' positions in the half-quadrant 0 <= z <= y <= position_max · d, d = (1 - β)/2
-    (the other seven eighths follow by symmetry)."""
+    Sobol' positions in the half-quadrant 0 <= z <= y <= position_max · d, d = (1 - β)/2 (the
+    other seven eighths follow by symmetry), plus points on the diagonal y = z at the fractions
+    ``diagonal`` of d (the focusing path, seed 003 eq. 15, runs from 0.9 d to 0.01 d there)."""
     from scipy.stats import qmc
 
     u = qmc.Sobol(d=2, scramble=True, seed=seed).random(n_positions) \
         if n_positions & (n_positions - 1) == 0 else \
         qmc.LatinHypercube(d=2, seed=seed).random(n_positions)
-    s = position_max * np.maximum(u[:, 0], u[:, 1])
-    t = position_max * np.minimum(u[:, 0], u[:, 1])
+    s = list(position_max * np.maximum(u[:, 0], u[:, 1])) + list(diagonal)
+    t = list(position_max * np.minimum(u[:, 0], u[:, 1])) + list(diagonal)
     pts = []
     for b in betas:
         d = 0.5 * (1.0 - float(b))

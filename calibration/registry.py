@@ -7,24 +7,28 @@ fitter that turns records into an artifact, and the surrogate evaluator that ``v
 compares with fresh full-model runs.
 
 The physical campaigns (``migration``, ``pump-peristaltic``, ``pump-gear``) are registered by
-their full-model packages once their entry points exist (see docs/surrogates.md, "Plugging a
-full model in"); until then :func:`get` reports that plainly. Extra modules that register
+:mod:`calibration.campaign_migration` and :mod:`calibration.campaign_pumps` as soon as the
+full-model entry points they name exist (see docs/surrogates.md, "Plugging a full model in");
+until then :func:`get` reports that plainly. Extra modules that register
 campaigns on import can be named in ``$PARTROM_CAMPAIGN_PLUGINS`` (comma-separated); the tests
-use ``calibration.toy_models``.
+use ``calibration.toy_models``. ``PARTROM_BUILTIN_CAMPAIGNS=0`` skips the physical campaigns
+(tests that must never start a full model).
 """
 import importlib
 import os
 from dataclasses import dataclass, field
 
 PLUGINS_ENV = "PARTROM_CAMPAIGN_PLUGINS"
+BUILTIN_ENV = "PARTROM_BUILTIN_CAMPAIGNS"  # "0": do not register the physical campaigns
 # campaigns the project plans, and the package whose entry point they wait for
 PLANNED = {
     "migration": "fullmodels.migration",
     "pump-peristaltic": "fullmodels.pumps",
     "pump-gear": "fullmodels.pumps",
 }
-# modules that register physical campaigns once they exist (imported if importable)
-BUILTIN_PROVIDERS = ("fullmodels.migration.campaign", "fullmodels.pumps.campaign")
+# modules (in calibration: fullmodels imports nothing of ours) that register the physical
+# campaigns when their full-model entry points exist
+BUILTIN_PROVIDERS = ("calibration.campaign_migration", "calibration.campaign_pumps")
 
 
 class CampaignNotAvailable(RuntimeError):
@@ -38,6 +42,7 @@ class PlanChoice:
     points: object
     resolution: object = None
     description: str = ""
+    fit_hyper: dict = None        # overrides/extends CampaignSpec.fit_hyper for this plan
 
 
 @dataclass(frozen=True)
@@ -86,7 +91,8 @@ def load_plugins():
     if _LOADED:
         return
     _LOADED = True
-    for mod in BUILTIN_PROVIDERS:
+    builtin = BUILTIN_PROVIDERS if os.environ.get(BUILTIN_ENV, "1") != "0" else ()
+    for mod in builtin:
         try:
             importlib.import_module(mod)
         except ModuleNotFoundError as exc:
@@ -142,7 +148,8 @@ def calibrate(name, plan, out, workers=1, scheduler=None, dask_local=None, resum
         return result, None
     records = load_records(out, keys=set(result.keys))
     fitter = import_entry_point(spec.fitter)
-    path = fitter(records, Path(out), spec, **spec.fit_hyper)
+    hyper = {**spec.fit_hyper, **(spec.plans[plan].fit_hyper or {})}
+    path = fitter(records, Path(out), spec, **hyper)
     return result, Path(path)
 
 

@@ -36,8 +36,14 @@ def test_grid_exact_ends_and_log_spacing():
 
 
 def test_registry_planned_and_unknown(monkeypatch):
-    with pytest.raises(registry.CampaignNotAvailable, match="not available yet"):
-        registry.get("migration")
+    registry.names()  # load the providers first, then hide one campaign as if not provided
+    saved = registry._REGISTRY.pop("pump-gear", None)
+    try:
+        with pytest.raises(registry.CampaignNotAvailable, match="not available yet"):
+            registry.get("pump-gear")
+    finally:
+        if saved is not None:
+            registry._REGISTRY["pump-gear"] = saved
     with pytest.raises(ValueError, match="valid names: .*pump-gear"):
         registry.get("nonsense")
 
@@ -57,3 +63,34 @@ def test_registry_toy_calibrate_and_validate(tmp_path):
     result2, _ = registry.calibrate("toy-pump", "quick", tmp_path, workers=0, resume=True)
     assert result2.ran == [] and len(result2.skipped) == 12
     assert np.isfinite(rep["max_rel_error"])
+
+
+def test_physical_campaign_registers_through_its_adaptor(tmp_path, monkeypatch):
+    """The plug-in path: 'migration' runs fullmodels.migration.run_point through
+    calibration.campaign_migration.run_point (resolution passed in the params). A stand-in with
+    the toy analytic field plays the full model here, so this checks the wiring only."""
+    import fullmodels.migration as fm
+    from calibration import campaign_migration
+    from calibration.toy_models import analytic_migration
+
+    seen = []
+
+    def run_point(params):
+        seen.append(params["resolution"])
+        return analytic_migration({k: params[k] for k in ("beta", "ca", "y", "z")})
+
+    monkeypatch.setattr(fm, "run_point", run_point)
+    saved = registry._REGISTRY.get("migration")
+    try:
+        spec = campaign_migration.register_migration()
+        assert registry.get("migration") is spec and spec.model_version.startswith("src-")
+        result, path = registry.calibrate("migration", "quick", tmp_path, workers=0)
+        assert result.complete and len(result.ran) == 2 * 3 * (8 + 3)
+        assert set(seen) == {"coarse"}
+        import rom
+        r = rom.focusing_length(0.3, 0.1, artifact=path)
+        assert r.artifact.startswith("migration@") and r.L_over_H > 0
+    finally:
+        registry._REGISTRY.pop("migration", None)
+        if saved is not None:
+            registry._REGISTRY["migration"] = saved

@@ -34,7 +34,8 @@ def empty_dir(tmp_path_factory):
 
 
 def run(args, env_extra=None, empty=None):
-    env = {**os.environ, "OMP_NUM_THREADS": "1", "PARTROM_CAMPAIGN_PLUGINS": "calibration.toy_models"}
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "PARTROM_CAMPAIGN_PLUGINS": "calibration.toy_models",
+           "PARTROM_BUILTIN_CAMPAIGNS": "0"}
     if empty is not None:
         env["PARTROM_ARTIFACT_DIR"] = str(empty)
     env.update(env_extra or {})
@@ -191,13 +192,16 @@ def test_calibrate_then_query_then_validate(tmp_path):
     assert rep["passed"] is True
 
 
-def test_calibrate_planned_and_unknown():
-    p = run(["calibrate", "migration", "--out", "unused"])
+def test_calibrate_planned_and_unknown(empty_dir):
+    off = {"PARTROM_BUILTIN_CAMPAIGNS": "0"}  # never start a real full model here
+    p = run(["calibrate", "migration", "--out", "unused"], env_extra=off)
     assert p.returncode == 1 and "not available yet" in p.stderr
-    p = run(["calibrate", "nonsense", "--out", "unused"])
+    p = run(["calibrate", "nonsense", "--out", "unused"], env_extra=off)
     assert p.returncode == 2 and "valid names" in p.stderr
-    p = run(["validate", "pump-gear"])
+    p = run(["validate", "pump-gear"], env_extra=off)
     assert p.returncode == 1 and "not available yet" in p.stderr
+    p = run(["validate", "toy-pump"], env_extra=off, empty=empty_dir)
+    assert p.returncode == 1 and "no shipped artifact 'toy-pump' yet" in p.stderr
 
 
 @pytest.mark.parametrize("cmd", ["focus", "migration-velocity", "pump", "calibrate", "validate"])
@@ -214,9 +218,7 @@ def test_seed_worked_examples_next_to_law():
     if not (default_artifact_dir() / "migration.json").exists():
         pytest.skip("no shipped 'migration' artifact yet (run partrom calibrate migration)")
     for beta, ca, law_m in ((0.3, 0.1, 0.0107), (0.1, 0.001, 29.0)):
-        p = run(["focus", "--height", "100um", "--diameter", f"{beta * 100}um", "--json",
-                 "--beta-unused"] if False else ["focus", "--beta", str(beta), "--ca", str(ca),
-                                                 "--json"])
+        p = run(["focus", "--beta", str(beta), "--ca", str(ca), "--json"])
         out = json.loads(p.stdout)
         assert out["law_0p29"] * 1e-4 == pytest.approx(law_m, rel=0.01)
         print(f"beta={beta} Ca={ca}: partrom L = {out['L_focus_over_H'] * 1e-4:.4g} m "
@@ -347,7 +349,7 @@ def test_fuzz_pump(arts, tmp_path, argv):
 @given(argv=_vector({"--plan": ["quick", "default", "full"], "--out": ["a", "b", "c"],
                      "--workers": ["0", "0", "-2", "x"], "--dask-local": ["0", "x"],
                      "--scheduler": ["not-an-address"]}, ("--resume", "--json"),
-                    positionals=("toy-pump", "toy-pump", "migration", "nonsense"),
+                    positionals=("toy-pump", "toy-pump", "toy-pumpx", "nonsense"),
                     templates=[[("--plan", "quick"), ("--out", "a"), ("--workers", "0")]]))
 def test_fuzz_calibrate(tmp_path, argv):
     # --out under tmp_path only; no real dask cluster (its values are refused before starting)
@@ -362,7 +364,7 @@ def test_fuzz_calibrate(tmp_path, argv):
 @FUZZ
 @given(argv=_vector({"--holdout": ["1", "2", "0", "-1", "x"], "--seed": ["0", "3", "-1"],
                      "--workers": ["0", "x"]}, ("--json",),
-                    positionals=("toy-pump", "toy-pump", "pump-gear", "nonsense"),
+                    positionals=("toy-pump", "toy-pump", "toy-migrationx", "nonsense"),
                     templates=[[("--holdout", "1"), ("--workers", "0")]]))
 def test_fuzz_validate(arts, tmp_path, argv):
     _run_inprocess(["validate", *_art(argv, arts["pump"], tmp_path / "none.json")],
