@@ -132,6 +132,36 @@ def _fcm_system(solver, radius, dipole, wall_rule):
     return FCMSystem(solver, radius, dipole=dipole, wall_rule=wall_rule)
 
 
+def full_period_series(kin, X):
+    """Extend a per-bead series ``X (n, N, 3)`` sampled uniformly over the symmetry window to the whole
+    period, using the symmetry of the kinematics: state(t + window)[perm[j]] = mirror(state(t)[j]).
+    Valid for forces and velocities (they transform like positions under the mirror)."""
+    reps = int(round(1.0 / kin.symmetry_fraction))
+    perm = kin.symmetry_permutation()
+    out = [np.asarray(X, dtype=float)]
+    for _ in range(reps - 1):
+        nxt = np.empty_like(out[-1])
+        nxt[:, perm] = kin.mirror(out[-1])
+        out.append(nxt)
+    return np.concatenate(out, axis=0)
+
+
+def trig_max_abs(X, factor=16):
+    """max |X| of a uniformly sampled periodic series (axis 0) after band-limited (FFT zero-padding)
+    interpolation to ``factor`` times as many points; equals the sample maximum for factor = 1."""
+    X = np.asarray(X, dtype=float)
+    n = X.shape[0]
+    if n < 3:
+        return float(np.abs(X).max())
+    c = np.fft.rfft(X, axis=0)
+    if n % 2 == 0:     # even n: the Nyquist mode is shared by +-n/2; keep half at +n/2 (irfft adds -n/2)
+        c[-1] *= 0.5
+    m = n * factor
+    c = np.concatenate([c, np.zeros((m // 2 + 1 - c.shape[0],) + c.shape[1:], complex)], axis=0)
+    Xi = np.fft.irfft(c, n=m, axis=0) * factor
+    return float(max(np.abs(Xi).max(), np.abs(X).max()))
+
+
 def run_pump(params):
     """Run one pump configuration over its symmetry window; returns the result record (dict, SI + normalised).
 
@@ -205,6 +235,7 @@ def run_pump(params):
     vt_scale = float(np.abs(VTs[np.broadcast_to(mask, VTs.shape)]).max())
     track = float(np.abs((Vs - VTs)[np.broadcast_to(mask, VTs.shape)]).max() / vt_scale)
     Q_si = Qmean * q_scale
+    Ffull = full_period_series(kin, Fs)
     rec = {
         "design": kin.design,
         "width_m": kin.width,
@@ -230,9 +261,12 @@ def run_pump(params):
         "Q_m3_per_s": Q_si,
         "Q_nl_per_h": Q_si * 1e12 * 3600.0,
         "forces_over_6pimuomegaa2": Fs.tolist(),
-        "F1max": float(np.abs(Fs[..., 0]).max()),
-        "F2max": float(np.abs(Fs[..., 1]).max()),
-        "F3max": float(np.abs(Fs[..., 2]).max()),
+        "F1max": trig_max_abs(Ffull[..., 0]),
+        "F2max": trig_max_abs(Ffull[..., 1]),
+        "F3max": trig_max_abs(Ffull[..., 2]),
+        "F1max_sampled": float(np.abs(Fs[..., 0]).max()),
+        "F2max_sampled": float(np.abs(Fs[..., 1]).max()),
+        "forces_full_period_over_6pimuomegaa2": Ffull.tolist(),
         "power_abs": p_abs,
         "power_dot": p_dot,
         "efficiency": 6 * abs(Qmean) / p_abs if p_abs > 0 else float("nan"),

@@ -18,19 +18,23 @@ def plot_record(rec, path):
     plt = _plt()
     T = 1.0 / rec["frequency_Hz"]
     x = 2 * np.asarray(rec["t_s"]) / T
-    F = np.asarray(rec["forces_over_6pimuomegaa2"])
+    F = np.asarray(rec.get("forces_full_period_over_6pimuomegaa2", rec["forces_over_6pimuomegaa2"]))
+    xf = 2.0 * np.arange(F.shape[0]) / F.shape[0]            # full period: 2t/T in [0, 2)
     fig, ax = plt.subplots(3, 1, figsize=(6.5, 8), sharex=True)
-    ax[0].plot(x, rec["Q_t_over_a3omega"], "o-", ms=3)
+    reps = int(round(1 / rec["window_over_T"]))
+    Qp = np.tile(rec["Q_t_over_a3omega"], reps)
+    ax[0].plot(xf if len(xf) == len(Qp) else x, Qp if len(xf) == len(Qp) else rec["Q_t_over_a3omega"],
+               "o-", ms=3)
     ax[0].axhline(rec["Q_over_a3omega"], ls="--", c="k", lw=0.8,
                   label=f"mean {rec['Q_over_a3omega']:.4f}")
     ax[0].set_ylabel(r"$Q/(a^3\omega)$")
     ax[0].legend(fontsize=8)
     for i, lab in ((1, r"$F_1/(6\pi\mu\omega a^2)$"), (2, r"$F_2/(6\pi\mu\omega a^2)$")):
         for n in range(F.shape[1]):
-            ax[i].plot(x, F[:, n, i - 1], "-", lw=1, label=f"bead {n}")
+            ax[i].plot(xf, F[:, n, i - 1], "-", lw=1, label=f"bead {n}")
         ax[i].set_ylabel(lab)
     ax[1].legend(fontsize=7, ncol=3)
-    ax[2].set_xlabel(r"$2t/T$ (symmetry window)")
+    ax[2].set_xlabel(r"$2t/T$ (one period; symmetry-extended from the computed window)")
     fig.suptitle(f"{rec['design']} pump, W = {rec['width_m'] * 1e6:g} µm, {rec['resolution']}, "
                  f"dipole {'on' if rec['dipole'] else 'off'}", fontsize=10)
     fig.tight_layout()

@@ -121,3 +121,25 @@ def test_phase_times_cover_symmetry_window():
     k = PeristalticKinematics(frequency=2.0)
     t = k.phase_times(16)
     assert len(t) == 16 and t[0] == 0.0 and abs(t[-1] - 0.25 * 15 / 16) < 1e-15
+
+
+@pytest.mark.parametrize("k", [PeristalticKinematics(), GearKinematics()], ids=lambda k: k.design)
+def test_full_period_extension_by_symmetry(k):
+    """Series sampled over the symmetry window, extended by the mirror map, equal direct sampling."""
+    from fullmodels.pumps.model import full_period_series
+
+    V = np.array([k.velocities(t) for t in k.phase_times(8)])
+    full = full_period_series(k, V)
+    tf = np.arange(len(full)) * k.period / len(full)
+    np.testing.assert_allclose(full, [k.velocities(t) for t in tf], atol=1e-12 * np.abs(V).max())
+
+
+def test_trig_max_abs_band_limited():
+    from fullmodels.pumps.model import trig_max_abs
+
+    t = np.arange(8) / 8
+    x = np.sin(2 * np.pi * t + 0.3) + 0.3 * np.cos(4 * np.pi * t)
+    tt = np.linspace(0, 1, 200001)
+    exact = np.abs(np.sin(2 * np.pi * tt + 0.3) + 0.3 * np.cos(4 * np.pi * tt)).max()
+    assert abs(trig_max_abs(x[:, None]) - exact) < 1e-3 * exact
+    assert trig_max_abs(x[:, None]) >= np.abs(x).max()
