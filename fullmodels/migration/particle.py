@@ -14,11 +14,16 @@ modulus is G = 1/Ca_e (SPEC §3).
 
 Time integration: the elastic forces make the system stiff (rates ∝ 1/(Ca·h)). We use the
 second-order Runge–Kutta–Chebyshev method (Verwer, Hundsdorfer & Sommeijer 1990; Sommeijer,
-Shampine & Verwer 1997, J. Comput. Appl. Math. 88, 315: RKC with damping ε = 2/13), whose
-real stability interval is β(s) ≈ 0.653 s² for s stages. The spectral radius ρ of the Jacobian
-of the right-hand side is estimated by power iteration on finite-difference Jacobian-vector
-products and s is chosen so that dt·ρ·safety ≤ β(s) (``stages_for``); ρ is re-estimated during a
-run. The documented stability bound is therefore  dt·ρ(J)·1.25 ≤ β(s).
+Shampine & Verwer 1997, J. Comput. Appl. Math. 88, 315) with damping parameter ε = 5 instead of
+the usual 2/13: its stability function is bounded by 0.40 on the stiff part of the real interval
+(0.95 for ε = 2/13), so the stiff elastic modes (at small Ca the particle's shape modes themselves)
+relax to their quasi-static state within a few steps instead of ~50 — with ε = 2/13 the
+deformation transient at Ca = 0.001 took ~1.5 H/ū and each lagged wall update re-excited it. The
+price is a shorter real stability interval, β(s) ≈ 0.43 s² (0.65 s² for ε = 2/13). The spectral
+radius ρ of the Jacobian of the right-hand side is estimated by power iteration on
+finite-difference Jacobian-vector products and s is chosen so that dt·ρ·safety ≤ β(s)
+(``stages_for``); ρ is re-estimated every 10 steps. The documented stability bound is therefore
+dt·ρ(J)·1.25 ≤ β(s).
 """
 from __future__ import annotations
 
@@ -31,7 +36,7 @@ import numpy as np
 from . import kernels
 from .sphere_mesh import ball_mesh
 
-RKC_DAMPING = 2.0 / 13.0
+RKC_DAMPING = 5.0
 SAFETY = 1.25
 
 
@@ -154,8 +159,10 @@ class ElasticParticle:
         return (lam, v) if return_vector else lam
 
 
-def _rkc_coefficients(s, eps=RKC_DAMPING):
-    """Coefficients of the 2nd-order RKC method with s stages (Sommeijer et al. 1997, eq. 2.3)."""
+def _rkc_coefficients(s, eps=None):
+    """Coefficients of the 2nd-order RKC method with s stages (Sommeijer et al. 1997, eq. 2.3);
+    second order for every damping ε (w0 = 1 + ε/s²)."""
+    eps = RKC_DAMPING if eps is None else eps
     w0 = 1.0 + eps / s**2
     T = np.zeros(s + 1)
     dT = np.zeros(s + 1)
