@@ -28,7 +28,7 @@ from . import q2 as _q2
 __all__ = [
     "matrices_1d", "tensor_laplacian", "tensor_mass", "tensor_divergence", "tensor_pressure_mass",
     "node_weights", "vertex_weights", "assemble_bilinear", "laplace_form", "mass_form",
-    "divergence_form", "pressure_mass_form", "load_from_quadrature",
+    "divergence_form", "pressure_mass_form", "load_from_quadrature", "assemble_stokes_elementwise",
 ]
 
 
@@ -255,3 +255,56 @@ def load_from_quadrature(mesh, values, elements=None, order=3):
     for c in range(3):
         b[:, c] = np.bincount(dofs, loc[:, :, c].ravel(), minlength=mesh.n_nodes)
     return b
+
+
+def assemble_stokes_elementwise(mesh, chunk=2048, order=3):
+    """All Taylor-Hood matrices of a (mapped) mesh in one pass over the elements (element route).
+
+    Per chunk the mesh geometry is evaluated once (``element_quadrature``, ``basis_at_quadrature``,
+    ``pressure_basis_at_quadrature``) and the element matrices are formed by batched matrix products:
+    ``K_e = D_e^T D_e`` with ``D_e = sqrt(w) dphi`` arranged as ``(nq*3, 27)``. Returns a dict with the
+    unrestricted CSR matrices ``K`` (Q2 Laplacian), ``B`` (list of 3, Q1 x Q2, ``-int psi d_d phi``),
+    ``Mp`` (Q1 mass), the vectors ``node_weights``, ``vertex_weights`` and ``Mp_bounds``: bounds of the
+    spectrum of ``diag(Mp)^-1 Mp`` from the element matrices (Wathen 1987, IMA J. Numer. Anal. 7:449,
+    Theorem 1: the assembled spectrum lies within the extreme element spectra).
+    """
+    nn, nv = mesh.n_nodes, mesh.n_vertices
+    vd, pd = mesh.velocity_dofs, mesh.pressure_dofs
+    parts = {"K": [], "B0": [], "B1": [], "B2": [], "Mp": []}
+    wn = np.zeros(nn)
+    wv = np.zeros(nv)
+    lo, hi = np.inf, 0.0
+    for s in range(0, mesh.n_elements, chunk):
+        e = np.arange(s, min(s + chunk, mesh.n_elements))
+        _, w = mesh.element_quadrature(e, order=order)                 # (ne, nq)
+        phi, dphi = mesh.basis_at_quadrature(e, order=order)           # (nq, 27), (ne, nq, 27, 3)
+        psi, _ = mesh.pressure_basis_at_quadrature(e, order=order)     # (nq, 8)
+        ne, nq = w.shape
+        D = (np.sqrt(w)[:, :, None, None] * dphi).transpose(0, 1, 3, 2).reshape(ne, nq * 3, 27)
+        Ke = np.matmul(D.transpose(0, 2, 1), D)                         # (ne, 27, 27)
+        Pw = w[:, :, None] * psi[None, :, :]                            # (ne, nq, 8)
+        Be = [-np.matmul(Pw.transpose(0, 2, 1), np.ascontiguousarray(dphi[..., d])) for d in range(3)]
+        Me = np.matmul(Pw.transpose(0, 2, 1), np.broadcast_to(psi, (ne,) + psi.shape))   # (ne, 8, 8)
+        dm = np.einsum("eii->ei", Me)
+        sc = 1.0 / np.sqrt(dm)
+        lam = np.linalg.eigvalsh(Me * sc[:, :, None] * sc[:, None, :])
+        lo, hi = min(lo, float(lam[:, 0].min())), max(hi, float(lam[:, -1].max()))
+        wn += np.bincount(vd[e].ravel(), (w @ phi).ravel(), minlength=nn)
+        wv += np.bincount(pd[e].ravel(), (w @ psi).ravel(), minlength=nv)
+        for name, Ae, rd, cd, shape in (("K", Ke, vd, vd, (nn, nn)), ("Mp", Me, pd, pd, (nv, nv)),
+                                        ("B0", Be[0], pd, vd, (nv, nn)), ("B1", Be[1], pd, vd, (nv, nn)),
+                                        ("B2", Be[2], pd, vd, (nv, nn))):
+            R = np.broadcast_to(rd[e][:, :, None], Ae.shape).ravel()
+            C = np.broadcast_to(cd[e][:, None, :], Ae.shape).ravel()
+            parts[name].append(sp.coo_matrix((Ae.ravel(), (R, C)), shape=shape).tocsr())
+        del D, Ke, Be, Me
+
+    def total(lst):
+        while len(lst) > 1:
+            lst = [lst[i] + lst[i + 1] if i + 1 < len(lst) else lst[i] for i in range(0, len(lst), 2)]
+        out = lst[0]
+        out.sum_duplicates()
+        return out
+
+    return {"K": total(parts["K"]), "B": [total(parts[f"B{d}"]) for d in range(3)], "Mp": total(parts["Mp"]),
+            "node_weights": wn, "vertex_weights": wv, "Mp_bounds": (lo, hi)}

@@ -73,18 +73,6 @@ def _positive(name, value, integer=False, upper=None):
     return v
 
 
-def _jacobi_bounds(M):
-    """Bounds of the spectrum of ``D^-1 M`` (SPD M) for the Chebyshev iteration (mapped meshes)."""
-    import scipy.sparse.linalg as spla
-
-    d = M.diagonal()
-    Dm = sp.diags(1.0 / np.sqrt(d))
-    S = Dm @ M @ Dm
-    lmax = float(spla.eigsh(S, k=1, which="LA", return_eigenvectors=False, tol=1e-3)[0])
-    lmin = float(spla.eigsh(S, k=1, sigma=0, which="LM", return_eigenvectors=False, tol=1e-3)[0])
-    return 0.95 * lmin, 1.05 * lmax
-
-
 class StokesSolver:
     """Taylor-Hood Q2-Q1 Stokes solver on a :class:`~fullmodels.fem.mesh.BoxMesh` (or a subclass).
 
@@ -128,11 +116,11 @@ class StokesSolver:
             K = _asm.tensor_laplacian(mesh, restrict=True)
             Bd = _asm.tensor_divergence(mesh, restrict=True)
             self.vertex_weights = _asm.vertex_weights(mesh)
-        else:   # element route (mapped meshes)
-            K = _asm.assemble_bilinear(mesh, _asm.laplace_form)[self.free][:, self.free].tocsr()
-            Bd = [_asm.assemble_bilinear(mesh, _asm.divergence_form(d), rows="pressure")[:, self.free]
-                  for d in range(3)]
-            self.vertex_weights = _asm.vertex_weights(mesh)
+        else:   # element route (mapped meshes): one pass over the elements
+            ew = _asm.assemble_stokes_elementwise(mesh)
+            K = ew["K"][self.free][:, self.free].tocsr()
+            Bd = [B[:, self.free] for B in ew["B"]]
+            self.vertex_weights = ew["vertex_weights"]
         self.K = K
         # interleaved velocity ordering: unknown 3 j + c is component c of free node j
         np_ = mesh.n_vertices
@@ -162,19 +150,20 @@ class StokesSolver:
                                    shape=(np_, 3 * nf))
             del rows, cols, vals
         self.BT = self.B.T      # CSC view sharing B's arrays: same matvec speed, no second copy
-        self.node_weights = _asm.node_weights(mesh)
+        self.node_weights = (_asm.node_weights(mesh) if getattr(mesh, "is_affine_uniform", False)
+                             else ew["node_weights"])
         self.schur_iterations = int(schur_iterations)
         if self.schur_iterations < 0:
             raise ValueError(f"schur_iterations = {schur_iterations!r} is invalid; must be an integer >= 0")
         if self.schur_iterations > 0:
-            self.Mp = (_asm.tensor_pressure_mass(mesh) if getattr(mesh, "is_affine_uniform", False)
-                       else _asm.assemble_bilinear(mesh, _asm.pressure_mass_form, "pressure", "pressure"))
-            self.Mp_diag = self.Mp.diagonal()
             if getattr(mesh, "is_affine_uniform", False):
+                self.Mp = _asm.tensor_pressure_mass(mesh)
                 # spectrum of D^-1 M for trilinear hexahedra (Wathen 1987, IMA J. Numer. Anal. 7:449)
                 self.Mp_bounds = (1.0 / 8.0, 27.0 / 8.0)
             else:
-                self.Mp_bounds = _jacobi_bounds(self.Mp)
+                self.Mp = ew["Mp"]
+                self.Mp_bounds = ew["Mp_bounds"]   # element-wise bounds, same theorem
+            self.Mp_diag = self.Mp.diagonal()
         self.timings["assembly"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         kw = dict(amg_kwargs or {})
