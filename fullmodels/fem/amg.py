@@ -189,17 +189,16 @@ class BlockVCycle:
         for A, P in mats:
             A = sp.csr_matrix(A)
             A.sort_indices()
-            d = A.diagonal()
-            if np.any(d <= 0):
-                raise ValueError("BlockVCycle needs a matrix with a positive diagonal")
-            # the smoother and residual of the cycle read a float32 copy of the level matrix: the
-            # kernels are memory bound and FGMRES tolerates the (fixed) perturbed preconditioner
-            dt = np.float32 if single else np.float64
-            entry = {"A": A, "dinv": 1.0 / d.astype(dt).astype(np.float64), "indptr": A.indptr,
-                     "indices": A.indices, "data": A.data.astype(dt)}
-            if P is not None:
-                entry["P"] = P
-                entry["R"] = P.T.tocsr()
+            entry = {"A": A}
+            if P is not None:          # a smoothed level (the coarsest one is solved densely)
+                d = A.diagonal()
+                if np.any(d <= 0):
+                    raise ValueError("BlockVCycle needs a matrix with a positive diagonal")
+                # the smoother of the cycle reads a float32 copy of the level matrix: the kernel is
+                # memory bound and FGMRES tolerates the (fixed) perturbed preconditioner
+                dt = np.float32 if single else np.float64
+                entry.update({"dinv": 1.0 / d.astype(dt).astype(np.float64), "indptr": A.indptr,
+                              "indices": A.indices, "data": A.data.astype(dt), "P": P, "R": P.T.tocsr()})
             self.levels.append(entry)
         Ac = self.levels[-1]["A"].toarray()
         self.coarse_pinv = sla.pinvh(Ac)

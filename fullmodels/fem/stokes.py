@@ -250,8 +250,24 @@ class StokesSolver:
         return b
 
     # ------------------------------------------------------------------ solve
+    def _lifting(self):
+        """Free-by-wall blocks ``K_fw`` and ``B_w[c]`` for non-homogeneous wall data (built on first use)."""
+        if getattr(self, "_lift", None) is None:
+            mesh = self.mesh
+            wall = np.flatnonzero(mesh.wall_nodes())
+            if wall.size == 0:
+                raise ValueError("wall_velocity given but the mesh has no walls (every axis periodic)")
+            if getattr(mesh, "is_affine_uniform", False):
+                K = _asm.tensor_laplacian(mesh, restrict=False)
+                B = _asm.tensor_divergence(mesh, restrict=False)
+            else:
+                ew = _asm.assemble_stokes_elementwise(mesh)
+                K, B = ew["K"], ew["B"]
+            self._lift = (wall, K[self.free][:, wall].tocsr(), [sp.csr_matrix(Bc[:, wall]) for Bc in B])
+        return self._lift
+
     def solve(self, body_force=None, load=None, uniform_force=None, pressure_gradient=None, x0=None,
-              tol=None, maxiter=None):
+              tol=None, maxiter=None, wall_velocity=None):
         """Solve for one right-hand side; the pieces given are added.
 
         body_force : callable ``f(x) -> (N, 3)`` (N/m^3) or values ``(n_elements, 27, 3)`` at the
@@ -261,6 +277,11 @@ class StokesSolver:
         pressure_gradient : imposed mean pressure gradient ``(dp/dx, dp/dy, dp/dz)`` (Pa/m); same as
             ``uniform_force = -pressure_gradient`` (the returned pressure is the periodic remainder).
         x0 : warm start, a previous :class:`StokesSolution` or ``(velocity, pressure)``.
+        wall_velocity : Dirichlet data instead of no-slip: a callable ``g(x (N,3)) -> (N,3)`` evaluated
+            at the wall nodes, or a nodal array ``(n_nodes, 3)`` whose wall rows are used. Lifted into the
+            right-hand side (``-mu K_fw g``, ``-B_w g``). Incompressibility needs zero net flux through
+            the walls; the discrete net outflow ``info["wall_flux"]`` (m^3/s) is removed from the
+            continuity equation (its constant mode), so check it when the data may leak.
         Returns a :class:`StokesSolution`; ``info`` holds ``iterations``, ``residual``, ``converged``,
         ``solve_time`` and, on a fully periodic mesh, ``removed_force_density``.
         """
@@ -293,6 +314,28 @@ class StokesSolver:
         nf3 = 3 * self.n_free
         rhs = np.zeros(nf3 + mesh.n_vertices)
         rhs[:nf3] = b[self.free].ravel()
+        g = None
+        if wall_velocity is not None:
+            wall, K_fw, B_w = self._lifting()
+            if callable(wall_velocity):
+                g = np.asarray(wall_velocity(mesh.node_coordinates()[wall]), dtype=float)
+                if g.shape != (wall.size, 3):
+                    raise ValueError(f"wall_velocity(x) must return shape (N, 3) for N = {wall.size} wall "
+                                     f"nodes, got {g.shape}")
+            else:
+                g = np.asarray(wall_velocity, dtype=float)
+                if g.shape != (mesh.n_nodes, 3):
+                    raise ValueError(f"wall_velocity must be a callable or have shape (n_nodes, 3) = "
+                                     f"{(mesh.n_nodes, 3)}, got {g.shape}")
+                g = g[wall]
+            if not np.all(np.isfinite(g)):
+                raise ValueError("wall_velocity contains non-finite values")
+            rhs[:nf3] -= self.viscosity * (K_fw @ g).ravel()
+            rp = -sum(B_w[c] @ g[:, c] for c in range(3))
+            # sum_k (B g)_k = -int div g_h = -(net outflow of g), so sum(rp) = net outflow
+            flux = float(rp.sum())
+            rhs[nf3:] = rp - flux / rp.size
+            info["wall_flux"] = flux
         xs = None
         if x0 is not None:
             u0, p0 = (x0.velocity, x0.pressure) if isinstance(x0, StokesSolution) else x0
@@ -315,6 +358,8 @@ class StokesSolver:
         info["solve_time"] = time.perf_counter() - t0
         u = np.zeros((mesh.n_nodes, 3))
         u[self.free] = x[:nf3].reshape(-1, 3)
+        if g is not None:
+            u[self._lift[0]] = g
         p = x[nf3:].copy()
         p -= (self.vertex_weights @ p) / self.vertex_weights.sum()
         if self.fully_periodic:

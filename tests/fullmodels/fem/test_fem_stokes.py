@@ -138,3 +138,36 @@ def test_element_route_matches_tensor_route():
     assert np.allclose(a.pressure, b.pressure, atol=1e-8 * np.abs(a.pressure).max())
     lo, hi = s.Mp_bounds          # estimated spectrum of D^-1 M_p brackets Wathen's [1/8, 27/8]
     assert lo <= 1 / 8 + 1e-3 and hi >= 27 / 8 * 0.9
+
+
+def test_wall_velocity_couette_and_rigid_translation_exact():
+    """Moving walls: plane Couette u = (U y, 0, 0) (periodic in x, data U y on every wall) and a closed
+    box whose walls all translate at V (u = V) are both in the Q2 space, so the discrete solution
+    is exact up to the solver tolerance."""
+    U = 2.5
+    m = BoxMesh((1.0, 1.0, 0.8), (3, 4, 3), periodic=(True, False, False))
+    S = StokesSolver(m, 0.7, tol=1e-11)
+    sol = S.solve(wall_velocity=lambda x: np.stack([U * x[:, 1], 0 * x[:, 0], 0 * x[:, 0]], 1))
+    X = m.node_coordinates()
+    assert np.abs(sol.velocity[:, 0] - U * X[:, 1]).max() < 1e-9 * U
+    assert np.abs(sol.velocity[:, 1:]).max() < 1e-9 * U
+    assert abs(sol.info["wall_flux"]) < 1e-12
+    assert np.abs(sol.pressure).max() < 1e-8
+    V = np.array([0.3, -1.0, 0.5])
+    box = BoxMesh((1.0, 1.2, 1.0), (2, 3, 2))
+    S2 = StokesSolver(box, 1.0, tol=1e-11)
+    s2 = S2.solve(wall_velocity=np.broadcast_to(V, (box.n_nodes, 3)))
+    assert np.allclose(s2.velocity, V, atol=1e-9)
+
+
+def test_wall_velocity_net_outflow_is_reported():
+    # g = (x, 0, 0) on the walls of the unit cube leaks: net outflow = int_{x=1} 1 dA = 1 m^3/s
+    box = BoxMesh((1.0, 1.0, 1.0), (2, 2, 2))
+    S = StokesSolver(box, 1.0)
+    sol = S.solve(wall_velocity=lambda x: np.stack([x[:, 0], 0 * x[:, 0], 0 * x[:, 0]], 1))
+    assert np.isclose(sol.info["wall_flux"], 1.0, rtol=1e-12)
+    with pytest.raises(ValueError, match="no walls"):
+        StokesSolver(BoxMesh((1, 1, 1), (2, 2, 2), periodic=(True, True, True)), 1.0).solve(
+            wall_velocity=lambda x: x)
+    with pytest.raises(ValueError, match="wall_velocity"):
+        S.solve(wall_velocity=np.zeros((3, 3)))
