@@ -156,10 +156,21 @@ class BlockVCycle:
         if aggregates is not None:
             from pyamg.aggregation import fit_candidates
 
+            def agg_ops():
+                yield from aggregates
+                # given aggregates exhausted above max_coarse (e.g. semi-coarsening stalled): continue
+                # with pyamg's strength-based standard aggregation so the dense coarse solve stays small
+                from pyamg.aggregation import standard_aggregation
+                from pyamg.strength import symmetric_strength_of_connection
+
+                while True:
+                    yield standard_aggregation(symmetric_strength_of_connection(A))[0]
+
             A = K
             Bc = np.ones((K.shape[0], 1))
-            for Agg in aggregates:
-                if A.shape[0] <= 1 or Agg.shape[1] >= A.shape[0]:
+            for Agg in agg_ops():
+                if A.shape[0] <= max(1, (max_coarse if len(mats) >= len(aggregates) else 1)) \
+                        or Agg.shape[1] >= A.shape[0]:
                     break
                 if Agg.shape[0] != A.shape[0]:
                     raise ValueError(f"aggregation operator has {Agg.shape[0]} rows, level matrix {A.shape[0]}")
