@@ -23,8 +23,8 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["envelope_moments", "envelope_moments_uniform", "envelope_moments_tensor", "gaussian_values",
-           "spread", "average"]
+__all__ = ["envelope_moments", "envelope_moments_uniform", "envelope_moments_tensor", "stencil_box",
+           "gaussian_values", "spread", "average"]
 
 
 @numba.njit(cache=True, fastmath=True)
@@ -231,3 +231,102 @@ def envelope_moments_tensor(offsets, h, xi, wq, L, dL, local, s1, s2):
             C2[e, a, 1] = c2 * M2[0, ax] * D2[1, ay] * M2[2, az]
             C2[e, a, 2] = c2 * M2[0, ax] * M2[1, ay] * D2[2, az]
     return C1, C2, m1, m2
+
+
+@numba.njit(cache=True, fastmath=True)
+def stencil_box(p, origin, h, cells, periodic, node_shape, radius, xi, wq, L, dL, local, s1, s2):
+    """Fused element search + tensor moments for one particle on a uniform axis-aligned box
+    (the numbering of :class:`fullmodels.fem.mesh.BoxMesh`; same element set as its
+    ``elements_near(p, radius)``: every periodic image of an element whose closure meets the ball).
+
+    The 1D factors of :func:`envelope_moments_tensor` depend only on the cell index along one axis
+    (offset ``origin + k h - p``, periodic shifts included), so they are computed once per axis
+    and cell; each element then costs 27 x 4 products. Returns ``dofs (ne, 27)``, ``C1``, ``C2``,
+    ``m1``, ``m2``.
+    """
+    nq = xi.shape[0]
+    nb = local.shape[0]
+    c1 = (2.0 * math.pi * s1 * s1) ** -1.5
+    c2 = (2.0 * math.pi * s2 * s2) ** -1.5
+    h1 = -0.5 / (s1 * s1)
+    h2 = -0.5 / (s2 * s2)
+    k0 = np.empty(3, dtype=np.int64)
+    nk = np.empty(3, dtype=np.int64)
+    for d in range(3):
+        lo = int(math.ceil((p[d] - radius - origin[d]) / h[d])) - 1
+        hi = int(math.floor((p[d] + radius - origin[d]) / h[d]))
+        if periodic[d] == 0:
+            lo = max(lo, 0)
+            hi = min(hi, cells[d] - 1)
+        k0[d] = lo
+        nk[d] = max(hi - lo + 1, 0)
+    kmax = max(nk[0], max(nk[1], nk[2]))
+    # per-axis tables: [axis, k - k0, basis]
+    M1 = np.zeros((3, kmax, 3))
+    M2 = np.zeros((3, kmax, 3))
+    D2 = np.zeros((3, kmax, 3))
+    T1 = np.zeros((3, kmax))
+    T2 = np.zeros((3, kmax))
+    G = np.zeros((3, kmax))           # squared distance of the ball centre to the cell's slab
+    CELL = np.zeros((3, kmax), dtype=np.int64)
+    for d in range(3):
+        for i in range(nk[d]):
+            k = k0[d] + i
+            off = origin[d] + k * h[d] - p[d]          # cell lower edge relative to the centre
+            if off > 0.0:
+                G[d, i] = off * off
+            elif off + h[d] < 0.0:
+                G[d, i] = (off + h[d]) * (off + h[d])
+            c = k % cells[d] if periodic[d] != 0 else k
+            CELL[d, i] = c
+            for q in range(nq):
+                t = off + xi[q] * h[d]
+                wh = wq[q] * h[d]
+                g1 = wh * math.exp(h1 * t * t)
+                g2 = wh * math.exp(h2 * t * t)
+                T1[d, i] += g1
+                T2[d, i] += g2
+                for b in range(3):
+                    M1[d, i, b] += g1 * L[q, b]
+                    M2[d, i, b] += g2 * L[q, b]
+                    D2[d, i, b] += g2 * dL[q, b] / h[d]
+    nmax = nk[0] * nk[1] * nk[2]
+    dofs = np.empty((nmax, nb), dtype=np.int64)
+    C1 = np.empty((nmax, nb))
+    C2 = np.empty((nmax, nb, 3))
+    r2 = radius * radius * (1.0 + 1e-12) + 1e-300
+    m1 = 0.0
+    m2 = 0.0
+    ne = 0
+    Nx = node_shape[0]
+    Ny = node_shape[1]
+    for iz in range(nk[2]):
+        for iy in range(nk[1]):
+            for ix in range(nk[0]):
+                if G[0, ix] + G[1, iy] + G[2, iz] > r2:
+                    continue
+                m1 += c1 * T1[0, ix] * T1[1, iy] * T1[2, iz]
+                m2 += c2 * T2[0, ix] * T2[1, iy] * T2[2, iz]
+                cx = CELL[0, ix]
+                cy = CELL[1, iy]
+                cz = CELL[2, iz]
+                for a in range(nb):
+                    ax = local[a, 0]
+                    ay = local[a, 1]
+                    az = local[a, 2]
+                    gx = 2 * cx + ax
+                    gy = 2 * cy + ay
+                    gz = 2 * cz + az
+                    if periodic[0] != 0:
+                        gx = gx % node_shape[0]
+                    if periodic[1] != 0:
+                        gy = gy % node_shape[1]
+                    if periodic[2] != 0:
+                        gz = gz % node_shape[2]
+                    dofs[ne, a] = gx + Nx * (gy + Ny * gz)
+                    C1[ne, a] = c1 * M1[0, ix, ax] * M1[1, iy, ay] * M1[2, iz, az]
+                    C2[ne, a, 0] = c2 * D2[0, ix, ax] * M2[1, iy, ay] * M2[2, iz, az]
+                    C2[ne, a, 1] = c2 * M2[0, ix, ax] * D2[1, iy, ay] * M2[2, iz, az]
+                    C2[ne, a, 2] = c2 * M2[0, ix, ax] * M2[1, iy, ay] * D2[2, iz, az]
+                ne += 1
+    return dofs[:ne], C1[:ne], C2[:ne], m1, m2

@@ -175,8 +175,9 @@ class FCMSystem:
     tol : scaled residual of the moment iteration (default 1e-4), maxiter : CG iterations (default 60).
     min_sigma_over_h : smallest accepted ``sigma1 / h`` (default :data:`MIN_SIGMA_OVER_H`).
     quad_order : Gauss points per axis used for the envelopes (default 3, as the Stokes assembly).
-    kernel : ``"auto"`` (tensor-factorised kernel on axis-aligned uniform boxes, point kernel
-        otherwise), ``"tensor"`` or ``"points"`` (force one; both give the same sums to rounding).
+    kernel : ``"auto"`` (tensor-factorised kernel on axis-aligned uniform boxes -- fused with the
+        element search on a plain :class:`~fullmodels.fem.mesh.BoxMesh` -- and the point kernel on
+        other meshes), ``"tensor"`` or ``"points"`` (force one; all give the same sums to rounding).
     """
 
     def __init__(self, stokes_solver, radius, dipole=True, wall_rule="truncate", cutoff=5.0,
@@ -254,6 +255,7 @@ class FCMSystem:
         mesh = self.mesh
         uniform = bool(getattr(mesh, "is_affine_uniform", False))
         tensor = uniform and hasattr(mesh, "element_lower_corner") and self.kernel != "points"
+        fused = tensor and type(mesh).__name__ == "BoxMesh" and hasattr(mesh, "node_shape")
         if tensor and self._basis is None:
             from fullmodels.fem import q2 as _q2
             xi, wq = _q2.gauss_1d(self.quad_order)
@@ -268,6 +270,21 @@ class FCMSystem:
         m2 = np.zeros(len(x))
         npts = 0
         for n, Y in enumerate(x):
+            if fused:     # BoxMesh numbering: element search fused with the tensor kernel
+                b = self._basis
+                D, C1, C2, m1[n], m2[n] = _k.stencil_box(
+                    Y, np.asarray(mesh.origin, float), b[0], np.asarray(mesh.cells, np.int64),
+                    np.asarray(mesh.periodic, np.int64), np.asarray(mesh.node_shape, np.int64),
+                    self.cutoff * self.sigma1, b[1], b[2], b[3], b[4], b[5], self.sigma1, self.sigma2)
+                if self.wall_rule == "renormalise":
+                    C1 /= m1[n]
+                    C2 /= m2[n]
+                npts += D.shape[0] * self.quad_order ** 3
+                dofs.append(D)
+                owner.append(np.full(D.shape[0], n, dtype=np.int64))
+                c1s.append(C1)
+                c2s.append(C2)
+                continue
             el, shift = mesh.elements_near(Y, self.cutoff * self.sigma1)
             centres = Y[None, :] + shift
             if tensor:

@@ -104,8 +104,21 @@ def test_tensor_kernel_equals_point_kernel():
 
     mesh = BoxMesh((2.0, 1.0, 1.5), (16, 8, 12), (True, False, True))
     Y = [[0.05, 0.06, 1.45], [1.1, 0.6, 0.7]]      # one near the wall y = 0 and a periodic corner
+    # "tensor" on a plain BoxMesh = fused element search + factorised moments (own element order);
+    # compare the operators through spreading and averaging
     st_t = FCMSystem(_S(mesh), 0.12, kernel="tensor").stencil(Y)
     st_p = FCMSystem(_S(mesh), 0.12, kernel="points").stencil(Y)
+    rng = np.random.default_rng(3)
+    F, G, u = rng.standard_normal((2, 3)), rng.standard_normal((2, 3, 3)), rng.standard_normal((mesh.n_nodes, 3))
+    bt, bp = st_t.spread(F, G), st_p.spread(F, G)
+    assert np.allclose(bt, bp, rtol=1e-11, atol=1e-12 * np.abs(bp).max())
+    for xt, xp in zip(st_t.average(u), st_p.average(u)):
+        assert np.allclose(xt, xp, rtol=1e-11, atol=1e-12 * np.abs(xp).max())
+    assert st_t.dofs.shape == st_p.dofs.shape
+    order_t = np.lexsort(st_t.dofs.T[::-1])
+    order_p = np.lexsort(st_p.dofs.T[::-1])
+    st_t.dofs, st_t.C1, st_t.C2 = st_t.dofs[order_t], st_t.C1[order_t], st_t.C2[order_t]
+    st_p.dofs, st_p.C1, st_p.C2 = st_p.dofs[order_p], st_p.C1[order_p], st_p.C2[order_p]
     assert np.array_equal(st_t.dofs, st_p.dofs)
     assert np.allclose(st_t.C1, st_p.C1, rtol=1e-11, atol=1e-13 * np.abs(st_p.C1).max())
     assert np.allclose(st_t.C2, st_p.C2, rtol=1e-11, atol=1e-13 * np.abs(st_p.C2).max())
