@@ -42,7 +42,8 @@ def _gauss_seidel3(indptr, indices, data, dinv, x, b, forward, omega):
 
 
 @numba.njit(cache=True)
-def _gauss_seidel(indptr, indices, data, dinv, x, b, forward):
+def _gauss_seidel(indptr, indices, data, dinv, x, b, forward, omega):
+    """One SOR sweep on an (n, k) block (any k)."""
     n, k = x.shape
     s = np.empty(k)
     for t in range(n):
@@ -51,12 +52,12 @@ def _gauss_seidel(indptr, indices, data, dinv, x, b, forward):
             s[c] = b[i, c]
         for jj in range(indptr[i], indptr[i + 1]):
             j = indices[jj]
-            if j != i:
-                a = data[jj]
-                for c in range(k):
-                    s[c] -= a * x[j, c]
+            a = data[jj]
+            for c in range(k):
+                s[c] -= a * x[j, c]
+        w = omega * dinv[i]
         for c in range(k):
-            x[i, c] = s[c] * dinv[i]
+            x[i, c] += w * s[c]
 
 
 def _lattice_agg(shape, blocks):
@@ -181,8 +182,8 @@ class BlockVCycle:
                 zero = np.zeros_like(Bc)
                 dinv = 1.0 / A.diagonal()
                 for _ in range(4):
-                    _gauss_seidel(A.indptr, A.indices, A.data, dinv, Bc, zero, True)
-                    _gauss_seidel(A.indptr, A.indices, A.data, dinv, Bc, zero, False)
+                    _gauss_seidel(A.indptr, A.indices, A.data, dinv, Bc, zero, True, 1.0)
+                    _gauss_seidel(A.indptr, A.indices, A.data, dinv, Bc, zero, False, 1.0)
                 T, Bc = fit_candidates(sp.csr_matrix(Agg), Bc)
                 P = _jacobi_smoothed_prolongator(A, sp.csr_matrix(T))
                 mats.append((A, P))
@@ -237,7 +238,7 @@ class BlockVCycle:
                 if three:
                     _gauss_seidel3(L["indptr"], L["indices"], data, L["dinv"], x, b, forward, self.omega)
                 else:
-                    _gauss_seidel(L["indptr"], L["indices"], data, L["dinv"], x, b, forward)
+                    _gauss_seidel(L["indptr"], L["indices"], data, L["dinv"], x, b, forward, self.omega)
         return x
 
     def __call__(self, b):
