@@ -620,6 +620,14 @@ def _flow_step(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f,
 
 
 @_jit
+def _flow_step_call(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, d,
+                    rho_p, midpoint):
+    """Non-inlined flow step (sub-steps and the pair driver share this one compiled copy)."""
+    return _flow_step(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, d,
+                      rho_p, midpoint)
+
+
+@_jit
 def _substeps(i, ns, h, t, x, v, w, d, rho_p, Ep, nup, m, me, I, kind, fp, grid, law, dp, flags,
               cvm, g, Om, rho_f, mu, midpoint, wt, wp, wm, tris, clamp, spr, incont, Fc, Tc,
               log, nlog, peakF, exit_id, exit_t, re_max):
@@ -633,7 +641,7 @@ def _substeps(i, ns, h, t, x, v, w, d, rho_p, Ep, nup, m, me, I, kind, fp, grid,
         w[i, 0] += 0.5 * h * Tc[i, 0] / I
         w[i, 1] += 0.5 * h * Tc[i, 1] / I
         w[i, 2] += 0.5 * h * Tc[i, 2] / I
-        ok, Re = _flow_step(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om,
+        ok, Re = _flow_step_call(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om,
                             rho_f, mu, d[i], rho_p[i], midpoint)
         if not ok:
             exit_id[i] = EXIT_FIELD
@@ -929,13 +937,6 @@ def _pp_force(i, x, v, w, d, rho_p, Ep, nup, active, lo, hc, dims, start, order,
         if partner[i, s] >= 0 and not (touched >> s) & 1:
             partner[i, s] = -1
     return F0, F1, F2, T0, T1, T2
-
-
-@_jit
-def _flow_step_call(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, d,
-                    rho_p, midpoint):
-    return _flow_step(i, x, v, w, h, kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, d,
-                      rho_p, midpoint)
 
 
 @numba.njit(cache=True, parallel=True)
