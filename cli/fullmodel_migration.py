@@ -45,6 +45,10 @@ def add_args(name, p):
                    help="FEM wall-correction mesh (h = H/8, H/12, H/16; 'long': box 4H) or none "
                         "(default: coarse)")
     p.add_argument("--dt", type=float, default=None, help="time step in H/u (default 0.02)")
+    p.add_argument("--t-transient", type=float, default=None,
+                   help="deformation transient before the window, H/u (default 0.8 + 10 Ca)")
+    p.add_argument("--t-window", type=float, default=None,
+                   help="measuring window, H/u (default 1.0)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="PNG", help="write a plot (shape history or trajectory)")
 
@@ -81,15 +85,18 @@ def run(name, args):
     from fullmodels.migration import migration as mig
 
     mig.check_inputs(args.beta, args.ca)
-    if args.dt is not None and not args.dt > 0:
-        raise UsageError(f"--dt = {args.dt!r} is invalid; must be > 0")
+    for name in ("dt", "t_transient", "t_window"):
+        v = getattr(args, name)
+        if v is not None and not v > 0:
+            raise UsageError(f"--{name.replace('_', '-')} = {v!r} is invalid; must be > 0")
     if args.trajectory:
         if args.y is not None or args.z is not None:
             raise UsageError("--trajectory starts on the diagonal; do not give --y/--z with it")
         if not 0.01 < args.start < 1:
             raise UsageError(f"--start = {args.start!r} is invalid; must be in (0.01, 1)")
         out = mig.focusing_length(args.beta, args.ca, start=args.start, resolution=args.resolution,
-                                  walls=args.walls, dt=args.dt)
+                                  walls=args.walls, dt=args.dt, t_transient=args.t_transient,
+                                  t_window=args.t_window)
         first = out.pop("points")[0]
         res = dict(out)
         res.update(y0=first["y"], z0=first["z"], v_y=first["v_y"], v_z=first["v_z"],
@@ -99,6 +106,7 @@ def run(name, args):
             raise UsageError("give both --y and --z (point mode) or --trajectory")
         res = mig.quasi_steady_velocity(args.beta, args.ca, args.y, args.z,
                                         resolution=args.resolution, dt=args.dt, walls=args.walls,
+                                        t_transient=args.t_transient, t_window=args.t_window,
                                         return_runs=bool(args.plot))
     if args.plot:
         _plot(args.plot, res, args.trajectory)
