@@ -48,6 +48,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from fullmodels.fem.mesh import BoxMesh as _BoxMesh
+
 from . import kernels as _k
 from .theory import sigma_dipole, sigma_monopole
 
@@ -255,7 +257,7 @@ class FCMSystem:
         mesh = self.mesh
         uniform = bool(getattr(mesh, "is_affine_uniform", False))
         tensor = uniform and hasattr(mesh, "element_lower_corner") and self.kernel != "points"
-        fused = tensor and type(mesh).__name__ == "BoxMesh" and hasattr(mesh, "node_shape")
+        fused = tensor and type(mesh) is _BoxMesh         # its numbering is hard-coded in stencil_box
         if tensor and self._basis is None:
             from fullmodels.fem import q2 as _q2
             xi, wq = _q2.gauss_1d(self.quad_order)
