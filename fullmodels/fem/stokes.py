@@ -60,6 +60,19 @@ class StokesSolution:
         return iter((self.velocity, self.pressure, self.info))
 
 
+_CONTROLLER = None
+
+
+def _one_blas_thread():
+    """Context limiting BLAS to one thread (a cached threadpoolctl controller: ~10 us per use)."""
+    global _CONTROLLER
+    if _CONTROLLER is None:
+        from threadpoolctl import ThreadpoolController
+
+        _CONTROLLER = ThreadpoolController()
+    return _CONTROLLER.limit(limits=1, user_api="blas")
+
+
 def _positive(name, value, integer=False, upper=None):
     try:
         v = int(value) if integer else float(value)
@@ -172,9 +185,7 @@ class StokesSolver:
         if aggregation == "lattice":
             kw.setdefault("aggregates", lattice_aggregation(mesh, coarse_block=lattice_coarse_block,
                                                             max_coarse=kw.get("max_coarse", 400)))
-        from threadpoolctl import threadpool_limits
-
-        with threadpool_limits(limits=1, user_api="blas"):   # BLAS threads only spin on 2 shared cores
+        with _one_blas_thread():   # BLAS threads only spin on 2 shared cores
             self.amg = BlockVCycle(K, **kw)
         self.timings["amg_setup"] = time.perf_counter() - t0
         self.fully_periodic = all(mesh.periodic)
@@ -347,11 +358,9 @@ class StokesSolver:
         tol = self.tol if tol is None else _positive("tol", tol, upper=1.0)
         maxiter = self.maxiter if maxiter is None else int(_positive("maxiter", maxiter, integer=True))
         t0 = time.perf_counter()
-        from threadpoolctl import threadpool_limits
-
         # one BLAS thread: the Gram-Schmidt BLAS-2 calls are memory bound and extra threads
         # fought the sparse kernels on 2 cores (../shared/notes/stokes-fcm.md)
-        with threadpool_limits(limits=1, user_api="blas"):
+        with _one_blas_thread():
             x, kinfo = fgmres(self._matvec, self._precond, rhs, x0=xs, tol=tol, maxiter=maxiter,
                               restart=self.restart)
         info.update(kinfo)
