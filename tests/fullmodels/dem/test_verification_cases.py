@@ -1,0 +1,11 @@
+"""The DEM verification cases registered for `partrom verify` pass at the fast level."""
+import pytest
+
+from fullmodels.verification import run_cases
+
+
+@pytest.mark.parametrize("name", ["dem-terminal-velocity", "dem-solid-body-rotation",
+                                  "dem-hertz-pair", "dem-oblique-sliding"])
+def test_dem_case_passes(name):
+    (r,) = run_cases([name], "fast")
+    assert r.passed, (r.computed, r.reference, r.rel_error, r.tolerance)
