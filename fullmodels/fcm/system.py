@@ -177,13 +177,16 @@ class FCMSystem:
     tol : scaled residual of the moment iteration (default 1e-4), maxiter : CG iterations (default 60).
     min_sigma_over_h : smallest accepted ``sigma1 / h`` (default :data:`MIN_SIGMA_OVER_H`).
     quad_order : Gauss points per axis used for the envelopes (default 3, as the Stokes assembly).
+    extrapolate : warm-start the moments by linear extrapolation from the last two calls of the same
+        kind (useful along a smooth phase sweep; default False: the last call's moments).
     kernel : ``"auto"`` (tensor-factorised kernel on axis-aligned uniform boxes -- fused with the
         element search on a plain :class:`~fullmodels.fem.mesh.BoxMesh` -- and the point kernel on
         other meshes), ``"tensor"`` or ``"points"`` (force one; all give the same sums to rounding).
     """
 
     def __init__(self, stokes_solver, radius, dipole=True, wall_rule="truncate", cutoff=5.0,
-                 tol=1e-4, maxiter=60, min_sigma_over_h=MIN_SIGMA_OVER_H, quad_order=3, kernel="auto"):
+                 tol=1e-4, maxiter=60, min_sigma_over_h=MIN_SIGMA_OVER_H, quad_order=3, kernel="auto",
+                 extrapolate=False):
         self.solver = stokes_solver
         self.mesh = stokes_solver.mesh
         self.mu = float(stokes_solver.viscosity)
@@ -229,7 +232,9 @@ class FCMSystem:
         self._cache_key = None
         self._cache = None
         self._last = None
+        self._prev = None
         self._basis = None
+        self.extrapolate = bool(extrapolate)
 
     # ------------------------------------------------------------------ geometry
     def _check_positions(self, positions):
@@ -370,7 +375,11 @@ class FCMSystem:
         m = np.where(known, m_known, 0.0)
         x0 = None
         if self._last is not None and self._last[0] == warm_key and self._last[1].shape == m.shape:
-            m[unk] = self._last[1][unk]                      # previous moments as initial guess
+            guess = self._last[1]                            # previous moments as initial guess
+            prev = self._prev
+            if self.extrapolate and prev is not None and prev[0] == warm_key and prev[1].shape == m.shape:
+                guess = 2.0 * guess - prev[1]                # linear extrapolation along a sweep
+            m[unk] = guess[unk]
             x0 = self._last[2]
         elif np.any(unk):                                   # isolated-sphere guess
             m[unk] = (self._pre[None, :] * (y_target - y_bg))[unk]
@@ -431,6 +440,7 @@ class FCMSystem:
         u = sol.velocity
         V, A = st.average(u)
         y = self._generalized(V, A) + y_bg
+        self._prev = self._last
         self._last = (warm_key, m.copy(), sol)
         return m, u, y, sol, dict(stokes_iterations=int(its), stokes_solves=solves,
                                   stresslet_iterations=k, residual=float(res), stencil_points=st.n_points,
