@@ -375,6 +375,8 @@ def write_migration_artifact(path, surface, table, *, name="migration", model, m
     fit_errors["L_focus_rel"] = max(fit_errors["L_focus_cv_rel_max"],
                                     fit_errors["surface_cv_rel_p95"]) + table.max_rel_error_
     fit_errors["n_samples"] = float(surface.n_samples_)
+    params = {**surface.artifact_params(), **table.artifact_params()}
+    params["power_law"] = focus_power_laws(table, surface.beta_range_, surface.ca_range_)
     domain = {"beta": {"lo": surface.beta_range_[0], "hi": surface.beta_range_[1], "log": True},
               "ca": {"lo": surface.ca_range_[0], "hi": surface.ca_range_[1], "log": True},
               "position": {"lo": 0.0, "hi": surface.position_max_,
@@ -382,8 +384,31 @@ def write_migration_artifact(path, surface, table, *, name="migration", model, m
     return write_artifact(
         path, name=name, kind=KIND, model=model, model_version=model_version, domain=domain,
         arrays={**surface.to_arrays(), **table.to_arrays()}, fit_errors=fit_errors,
-        campaign_hash=campaign_hash, params={**surface.artifact_params(), **table.artifact_params()},
-        extra=extra)
+        campaign_hash=campaign_hash, params=params, extra=extra)
+
+
+def focus_power_laws(table, beta_range, ca_range, n=5):
+    """Power laws L = C/(β^p Ca_e^q) fitted to the surface's L_focus on an n x n log grid of the
+    domain: free (C, p, q) and the seed's form p = 3, q = 1 (C only, seed 003 eq. 15). The
+    intervals measure how far L departs from a power law over the domain (the L values are
+    deterministic functions of the surface), not data noise."""
+    from .fit_power_law import PowerLawFit
+
+    b = np.geomspace(beta_range[0], beta_range[1], n) if beta_range[1] > beta_range[0] \
+        else np.full(n, beta_range[0])
+    c = np.geomspace(ca_range[0], ca_range[1], n) if ca_range[1] > ca_range[0] \
+        else np.full(n, ca_range[0])
+    B, Cc = (a.ravel() for a in np.meshgrid(b, c))
+    L, _ = table.predict(B, Cc)
+    out = {"grid": f"{n} x {n} log-spaced over the domain"}
+    free = PowerLawFit(fixed_p=None if beta_range[1] > beta_range[0] else 3.0,
+                       fixed_q=None if ca_range[1] > ca_range[0] else 1.0)
+    for key, est in (("free", free), ("seed_form_p3_q1", PowerLawFit(fixed_p=3, fixed_q=1))):
+        try:
+            out[key] = est.fit(B, Cc, L).summary()
+        except ValueError as exc:
+            out[key] = {"error": str(exc)}
+    return out
 
 
 def records_to_arrays(records):

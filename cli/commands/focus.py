@@ -77,6 +77,16 @@ def _dimensional(args, solve=None):
     return H, Dp, eta, G, u, beta
 
 
+def _power_law(art):
+    """C, p, q (and C of the seed's p = 3, q = 1 form) fitted to this artifact's L_focus."""
+    pl = art.params.get("power_law") or {}
+    free, seed = pl.get("free") or {}, pl.get("seed_form_p3_q1") or {}
+    if "C" not in free:
+        return None
+    return {"C": free["C"], "p": free["p"], "q": free["q"], "ci": free.get("ci"),
+            "C_seed_form_p3_q1": seed.get("C")}
+
+
 def _forward(args, art, beta, ca):
     import rom
 
@@ -104,7 +114,7 @@ def run(args):
             "beta": beta, "ca": ca, "L_focus_over_H": r.L_over_H, "L_focus_m": None,
             "T_focus_over_H_per_u": r.T_over_H_per_u, "transit_time_s": None,
             "uncertainty_rel": r.uncertainty_rel, "law_0p29": law, "artifact": r.artifact,
-            "method": r.method,
+            "method": r.method, "power_law_fit": _power_law(art),
         }, [f"beta = {beta:.4g}, Ca_e = {ca:.4g}",
             f"L_focus = {D.fmt(r.L_over_H)} H   (+/- {D.fmt(100 * r.uncertainty_rel, '%', 2)})",
             f"T_focus = {D.fmt(r.T_over_H_per_u)} H/u",
@@ -124,7 +134,7 @@ def run(args):
         "beta": beta, "ca": ca, "L_focus_over_H": r.L_over_H, "L_focus_m": L_m,
         "T_focus_over_H_per_u": r.T_over_H_per_u, "transit_time_s": t_s,
         "uncertainty_rel": r.uncertainty_rel, "law_0p29": law, "law_0p29_m": law * H,
-        "artifact": r.artifact, "method": r.method,
+        "artifact": r.artifact, "method": r.method, "power_law_fit": _power_law(art),
         "inputs_si": {"height_m": H, "diameter_m": Dp, "shear_modulus_Pa": G,
                       "viscosity_Pa_s": eta, "mean_velocity_m_per_s": u,
                       "flow_rate_m3_per_s": u * H * H},

@@ -144,3 +144,14 @@ def test_import_rom_alone_is_cheap():
     out = subprocess.run([sys.executable, "-c", "import sys, rom; print('numpy' in sys.modules)"],
                          capture_output=True, text=True, timeout=60)
     assert out.stdout.strip() == "False"
+
+
+def test_artifact_records_power_law_fits(toy_artifacts):
+    """The toy field has L ∝ β^-3 d^-1 Ca^-1 (1 + 0.1 ln(Ca/0.01))^-1, so the fitted exponent of
+    Ca is about 1 + 0.1 (d ln(1 + 0.1 ln x)/d ln x at x ~ 1) and that of β a little under 3
+    (d = (1 - β)/2 grows as β shrinks)."""
+    pl = rom.load_artifact(toy_artifacts["migration"]).params["power_law"]
+    free = pl["free"]
+    assert 1.05 < free["q"] < 1.15 and 2.85 < free["p"] < 3.0
+    assert free["ci"]["q"][0] < free["q"] < free["ci"]["q"][1]
+    assert pl["seed_form_p3_q1"]["p"] == 3.0 and pl["seed_form_p3_q1"]["C"] > 0
