@@ -160,6 +160,10 @@ def test_validation_parasitic_x3():
 
 
 @pytest.mark.validation
+@pytest.mark.xfail(strict=True, reason=(
+    "measured (medium): |Q| = 1.478, 1.475, 1.303, 1.314, 1.388, 1.413 and efficiency 0.467, 0.589, "
+    "0.745, 0.798, 0.853, 0.868 at W = 3.2, 4, 7, 10, 15, 20 µm: |Q| is flat from 3.2 to 4 µm with a "
+    "minimum near 7-10 µm, and the efficiency rises monotonically; neither claim is reproduced"))
 def test_validation_width_sweep_claims():
     """Seed 000 §3, figs. 7-8: net flow rises from W = 3.2 to 4 µm and falls beyond; best efficiency at
     10 µm among the swept widths. Tested, not assumed (medium grid, 8 phases)."""
@@ -177,3 +181,12 @@ def test_validation_gear_pump_mean_flow_rate():
     inferred, not fitted; tolerance 10% (the issue's estimate of the geometric sensitivity is 10-40%)."""
     rec = run_point(dict(BASE, design="gear", resolution="medium", phases=8, cavity="figure8"))
     assert abs(rec["Q_over_a3omega"] / 1.483 - 1) < 0.10, rec["Q_over_a3omega"]
+
+
+@pytest.mark.validation
+def test_validation_gear_pump_best_efficiency_at_4um():
+    """Seed 000 §4, fig. 13: for the gear pump the optimum efficiency is at a width of 4 µm (among the
+    widths swept there: 3.2, 4, 10, 20 µm). Medium grid, 8 phases, figure-8 cavity."""
+    eff = {W: run_point(dict(BASE, design="gear", resolution="medium", phases=8, cavity="figure8",
+                             width=W * UM))["efficiency"] for W in (3.2, 4.0, 10.0, 20.0)}
+    assert max(eff, key=eff.get) == 4.0, eff
