@@ -11,12 +11,22 @@ from rom._version import __version__
 from rom.artifact import FORMAT_VERSION, artifact_paths, sha256_file
 
 
+def _current_umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _current_umask()
+
+
 def _atomic_write_bytes(path, write):
     """Call ``write(fileobj)`` on a temp file in ``path``'s directory, fsync, ``os.replace``."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".tmp-{path.name}-", dir=path.parent)
     try:
+        os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the usual umask'ed mode
         with os.fdopen(fd, "wb") as f:
             write(f)
             f.flush()

@@ -132,3 +132,12 @@ def test_missing_files_and_default(tmp_path, monkeypatch):
         default_artifact("migration")
     assert issubclass(ArtifactError, ValueError)
     assert zipfile  # noqa
+
+
+def test_files_get_umask_mode(tmp_path):
+    import os
+    _write(tmp_path)
+    mask = os.umask(0)
+    os.umask(mask)
+    for name in ("toy.json", "toy.npz"):
+        assert (tmp_path / name).stat().st_mode & 0o777 == 0o666 & ~mask
