@@ -150,3 +150,17 @@ def test_bad_entry_points():
         Campaign("x", "no_such_module_xyz:f", [])
     with pytest.raises(ValueError, match="has no"):
         Campaign("x", "calibration.toy_models:nope", [])
+
+
+def test_progress_only_when_enabled(capsys):
+    from calibration.campaign import _Progress
+
+    bar = _Progress(3, "toy", enabled=True)
+    bar.update()
+    bar.update(failed=True)
+    bar.close()
+    err = capsys.readouterr().err
+    assert "\rtoy: 1/3" in err and "2/3, 1 failed" in err
+    quiet = _Progress(3, "toy")  # stderr is not a TTY under pytest
+    quiet.update()
+    assert capsys.readouterr().err == ""
