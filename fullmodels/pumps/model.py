@@ -38,11 +38,15 @@ WALL_RULES = ("truncate", "renormalise")
 
 _SOLVER_CACHE = {}
 
+PARAM_KEYS = frozenset({
+    "design", "width", "radius", "frequency", "viscosity", "resolution", "phases", "dipole", "wall_rule",
+    "parasitic_x3", "height", "index_base", "cavity", "gear_spacing", "gear_height", "gear_gap",
+    "gear_clearance", "length", "cavity_radius", "channel_height", "solver_tol", "keep_field"})
+
 
 def cells_for(lengths, h, periodic=(True, False, False)):
-    """Cells per axis for target element size ``h``: ceil(L/h), at least 2 (and even on x1 so that the
-    T/2 mirror symmetry of the x2 grid is exact - x2, x3 cell counts are symmetric about the centre by
-    construction of a uniform grid)."""
+    """Cells per axis for target element size ``h``: ceil(L/h), at least 2. A uniform grid is symmetric
+    about the channel centre, so the mirror symmetries used for the period averages hold on the grid."""
     cells = []
     for L, p in zip(lengths, periodic):
         n = max(2, int(math.ceil(L / h - 1e-9)))
@@ -174,6 +178,9 @@ def run_pump(params):
     """
     t_wall = time.perf_counter()
     p = dict(params)
+    unknown = sorted(set(p) - PARAM_KEYS)
+    if unknown:
+        raise ValueError(f"unknown pump parameter(s) {unknown}; accepted: {', '.join(sorted(PARAM_KEYS))}")
     kin = build_kinematics(p)
     resolution = p.get("resolution", "coarse")
     phases = int(p.get("phases", 16))

@@ -69,6 +69,8 @@ def test_bad_params_raise_valueerror():
         run_point(dict(BASE, design="screw"))
     with pytest.raises(ValueError, match="viscosity"):
         run_point(dict(BASE, viscosity=-1.0))
+    with pytest.raises(ValueError, match="widht"):
+        run_point(dict(BASE, widht=4e-6))
 
 
 def test_gear_pump_straight_channel_runs_and_pumps_forward():
