@@ -48,7 +48,9 @@ def _common(p):
                    help="gear only: lobed cavity (figure8, mapped mesh; default) or straight channel (none)")
     p.add_argument("--resolution", choices=_RESOLUTIONS, default="coarse",
                    help="mesh level (docs/pumps.md; default: coarse)")
-    p.add_argument("--phases", default="16", help="phase points over the symmetry window (default: 16)")
+    p.add_argument("--phases", default=None,
+                   help="phase points over the symmetry window T/2 (peristaltic) or T/4 (gear); "
+                        "default 16 / 8, i.e. 32 per period")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="PNG", help="write a figure")
 
@@ -73,12 +75,14 @@ def _params(args):
     from cli.errors import UsageError
     from cli.units import parse_number
 
-    try:
-        phases = int(args.phases)
-    except ValueError:
-        raise UsageError(f"--phases: {args.phases!r} is not an integer; give an integer >= 1") from None
-    if phases < 1:
-        raise UsageError(f"--phases: {phases} out of range; give an integer >= 1")
+    phases = None
+    if args.phases is not None:
+        try:
+            phases = int(args.phases)
+        except ValueError:
+            raise UsageError(f"--phases: {args.phases!r} is not an integer; give an integer >= 1") from None
+        if phases < 1:
+            raise UsageError(f"--phases: {phases} out of range; give an integer >= 1")
     par = parse_number(args.parasitic_x3, "--parasitic-x3", lo=0.0, hi=1.0, hi_open=True)
     if par and args.design != "peristaltic":
         raise UsageError("--parasitic-x3 applies to --design peristaltic only")

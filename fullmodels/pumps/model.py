@@ -170,7 +170,8 @@ def run_pump(params):
     """Run one pump configuration over its symmetry window; returns the result record (dict, SI + normalised).
 
     params (SI): design ('peristaltic'|'gear'), width, radius, frequency (Hz), viscosity (Pa s),
-    resolution ('coarse'|'medium'|'fine'|'xfine'), phases (int >= 1), dipole (bool), wall_rule
+    resolution ('coarse'|'medium'|'fine'|'xfine'), phases (int >= 1 over the symmetry window; default
+    16 peristaltic, 8 gear = 32 per period), dipole (bool), wall_rule
     ('truncate'|'renormalise'), parasitic_x3 (peristaltic), height (peristaltic channel height, default
     6 µm), index_base (0: the paper's n = 0..5), cavity ('figure8' (default) | 'none', gear), gear_spacing,
     gear_height (straight gear channel), gear_gap, gear_clearance, cavity_radius, channel_height
@@ -183,7 +184,9 @@ def run_pump(params):
         raise ValueError(f"unknown pump parameter(s) {unknown}; accepted: {', '.join(sorted(PARAM_KEYS))}")
     kin = build_kinematics(p)
     resolution = p.get("resolution", "coarse")
-    phases = int(p.get("phases", 16))
+    # default: 32 phase points per period, i.e. 16 over T/2 (peristaltic) and 8 over T/4 (gear)
+    phases = p.get("phases")
+    phases = int(round(32 * kin.symmetry_fraction)) if phases is None else int(phases)
     viscosity = float(p.get("viscosity", 1e-3))
     if not (np.isfinite(viscosity) and viscosity > 0):
         raise ValueError(f"viscosity={viscosity!r} out of range: must be > 0 Pa s")
