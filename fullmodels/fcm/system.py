@@ -35,8 +35,18 @@ the fluid has no quadrature points). ``wall_rule="truncate"`` integrates the pla
 fluid (the force that reaches the fluid is F times the envelope's mass inside, and the average is an
 un-normalised weighted integral); ``wall_rule="renormalise"`` divides each envelope by its discrete
 integral over the fluid, so the full force F is applied and the average is a weighted mean. The two
-agree (to quadrature accuracy, ~1e-6) for a particle farther than ~4 sigma1 = 2.3 a from every wall.
-FCM is approximate close to walls either way (see ``fullmodels.verification.fcm_wall_mobility``).
+agree to < 1e-4 for a particle farther than 4 sigma1 = 2.3 a from every wall (the envelope mass
+beyond a plane at 4 sigma1 is 3e-5). FCM is approximate close to walls either way: measured against
+Faxen's series, -2.7% on the midplane of a slit of half-gap 2a, +0.2% at 2a from one wall with the
+other at 6a (``fullmodels.verification.fcm_wall_mobility``); the two rules differ by < 0.1% there.
+
+Measured accuracy (verification cases): translational mobility ~4e-4 at sigma1/h = 0.9, 5e-5 at 1.8
+(against the exact periodic Gaussian result); angular velocity and stresslet ~1% at sigma1/h = 0.9,
+0.3% at 1.13, 0.05% at 1.8 (they are Gaussian averages of velocity gradients).
+
+Cost: each CG iteration is one Stokes solve with a relaxed tolerance, plus one final solve at the
+solver tolerance (see :meth:`FCMSystem._solve`); e.g. the six-bead peristaltic pump (42 unknown
+moments) takes 12-18 CG iterations per configuration.
 
 Fully periodic meshes: the Stokes solver removes the mean force density (uniform back-pressure
 gradient, as in Hasimoto's problem) and returns a zero-mean velocity; FCM needs nothing extra.
