@@ -1,1 +1,15 @@
+"""One-way Lagrangian particle tracking with DEM (Hertz–Mindlin) contacts (issue 5; SPEC §4).
 
+Modules (see docs/dem.md):
+
+- :mod:`~fullmodels.dem.drag` — drag-law registry (``Cd·Re`` form), no numba;
+- :mod:`~fullmodels.dem.forces` — the other forces (pressure gradient, virtual mass, Saffman–Mei,
+  Magnus, viscous torque, gravity, buoyancy) and frames;
+- :mod:`~fullmodels.dem.fields` — analytic and gridded (trilinear) velocity fields, VTK/NPZ import;
+- :mod:`~fullmodels.dem.contacts` — materials, walls, STL, Hertz–Mindlin references;
+- :mod:`~fullmodels.dem.tracking` — :func:`~fullmodels.dem.tracking.track`, results;
+- :mod:`~fullmodels.dem.kernels` — numba kernels (imported lazily by ``track``);
+- :mod:`~fullmodels.dem.output`, :mod:`~fullmodels.dem.scenario` — writers, TOML scenarios.
+
+Importing this package imports nothing heavy; numba is loaded on the first ``track`` call.
+"""

@@ -1,0 +1,77 @@
+"""TOML scenarios: every field/wall type parses and runs; errors are one-line ValueErrors."""
+import textwrap
+
+import numpy as np
+import pytest
+
+from fullmodels.dem import contacts as C
+from fullmodels.dem import fields
+from fullmodels.dem.scenario import load_scenario
+
+
+def test_user_gridded_stl_and_particle_contacts(tmp_path):
+    (tmp_path / "myflow.py").write_text(textwrap.dedent("""
+        import numpy as np
+        def velocity(x):
+            return np.column_stack([-20.0 * x[:, 1], 20.0 * x[:, 0], 0.0 * x[:, 0]])
+    """))
+    f = fields.Gridded.sample(fields.SolidBodyRotation(20.0), (-0.05, -0.05, -0.01),
+                              (0.05, 0.05, 0.01), (11, 11, 3))
+    np.savez(tmp_path / "u.npz", velocity=f.values, origin=f.origin, spacing=f.spacing)
+    T = np.array([[[-1, -1, 0], [1, -1, 0], [1, 1, 0]], [[-1, -1, 0], [1, 1, 0], [-1, 1, 0]]],
+                 float) * 0.1 - [0, 0, 0.005]      # plate 5 mm below the particles
+    C.write_stl_binary(tmp_path / "plate.stl", T)
+    common = """
+        [run]
+        dt = 1e-3
+        t_end = 0.05
+        record_every = 10
+        [fluid]
+        preset = "water"
+        [forces]
+        enabled = ["pressure-gradient", "virtual-mass"]
+        [[particles]]
+        positions = [[0.01, 0.0, 0.0], [0.0, 0.012, 0.0]]
+        diameter = 2e-4
+        density = 1400
+        [[walls]]
+        type = "stl"
+        file = "plate.stl"
+        [[walls]]
+        type = "cylinder"
+        point = [0, 0, 0]
+        axis = [0, 0, 1]
+        radius = 0.04
+        [particle_contacts]
+        restitution = 0.45
+    """
+    out = []
+    for fld in ('type = "user"\nfunction = "myflow:velocity"\nlower = [-0.05, -0.05, -0.01]\n'
+                'upper = [0.05, 0.05, 0.01]\nshape = [11, 11, 3]',
+                'type = "gridded"\nfile = "u.npz"', 'type = "solid-body-rotation"\nomega = 20.0'):
+        p = tmp_path / "s.toml"
+        p.write_text(textwrap.dedent(common) + "[field]\n" + fld + "\n")
+        sc = load_scenario(p)
+        assert len(sc.walls) == 2 and sc.options["particle_contacts"].restitution == 0.45
+        out.append(sc.run().final.x)
+    # solid-body rotation is linear, so user/gridded/analytic agree to round-off
+    np.testing.assert_allclose(out[0], out[2], atol=1e-13)
+    np.testing.assert_allclose(out[1], out[2], atol=1e-13)
+
+
+@pytest.mark.parametrize("body, needle", [
+    ("[run]\ndt = 1e-3\nt_end = 0.0105\n", "not a whole number"),
+    ("[run]\ndt = 1e-3\nt_end = 0.01\n[fluid]\npreset = 'oil'\n", "unknown preset 'oil'"),
+    ("[run]\ndt = 1e-3\nt_end = 0.01\n[fluid]\npreset = 'air'\n[[particles]]\ndiameter = 1e-3\n"
+     "density = 1000\nposition = [0, 0, 0]\nmaterial = 'cheese'\n", "unknown material 'cheese'"),
+    ("[run]\ndt = 1e-3\nt_end = 0.01\n[fluid]\npreset = 'air'\n[[particles]]\ndiameter = 1e-3\n"
+     "density = 1000\nposition = [0, 0, 0]\n[[walls]]\ntype = 'sphere'\n", "unknown wall type"),
+    ("[run]\ndt = 1e-3\nt_end = 0.01\n[fluid]\npreset = 'air'\n[[particles]]\ndiameter = 1e-3\n"
+     "density = 1000\nposition = [0, 0]\n", "list of 3 numbers"),
+    ("[run]\ndt = 1e-3\nt_end = 0.01\n[forces]\nenabled = ['lift']\n", "valid forces are"),
+])
+def test_errors(tmp_path, body, needle):
+    p = tmp_path / "bad.toml"
+    p.write_text(body)
+    with pytest.raises(ValueError, match=needle):
+        load_scenario(p)
