@@ -457,7 +457,6 @@ class FCMSystem:
                                   envelope_mass1=st.mass1.copy(), envelope_mass2=st.mass2.copy())
 
     def _result(self, m, u, y, sol, info, background, x):
-        N = len(m)
         S = np.einsum("nk,kij->nij", m[:, 6:11], STRESSLET_BASIS)
         st = self.stencil(x)
         _, A = st.average(u)

@@ -36,7 +36,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import integrate, special
+from scipy import integrate
 
 __all__ = [
     "sigma_monopole", "sigma_dipole", "periodic_gaussian_mobility", "hasimoto_mobility",

@@ -1,7 +1,5 @@
-"""The FCM verification cases at the fast level (same tolerances as `partrom verify`)."""
-import math
-
-import numpy as np
+"""The FCM verification cases at the fast level (same tolerances as `partrom verify`); the full
+level under the validation marker."""
 import pytest
 
 from fullmodels.verification import run_cases
@@ -26,3 +24,12 @@ def test_slit_periodic_image_term_is_lateral_size_independent():
     v3, i3 = compute("midplane", 2.0, 3.0, 0.9)
     assert abs(i2["V_raw"] / i3["V_raw"] - 1) > 0.01
     assert v2 == pytest.approx(v3, rel=1.5e-3)
+
+
+@pytest.mark.validation
+@pytest.mark.parametrize("name", ["fcm-periodic-drag", "fcm-shear", "fcm-pair", "fcm-wall-mobility"])
+def test_case_passes_full(name):
+    # the README-table resolutions (minutes each on 2 cores; measured: periodic-drag ~1 min,
+    # shear ~1 min, pair ~3 min, wall-mobility ~10 min)
+    for r in run_cases([name], "full"):
+        assert r.passed, (r.name, r.computed, r.reference, r.rel_error, r.tolerance)
