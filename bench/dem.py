@@ -1,13 +1,14 @@
 """Throughput of the one-way DEM tracker: particle-steps per second, numba vs a numpy baseline.
 
 Cases (all with Schiller–Naumann drag, gravity and buoyancy, exponential drag update, 1 mm rubber
-in water, dt = 1 ms):
+in water, dt = 1 ms, solid-body rotation at 2 rad/s):
 
 - ``analytic``: solid-body rotation evaluated analytically;
 - ``gridded``: the same field sampled on a 65^3 grid, trilinear interpolation;
 - ``walls``: analytic field inside a closed box of 6 planes (Hertz–Mindlin contacts, sub-steps
-  at 18 % of the Rayleigh step while in reach of a wall). Throughput counts flow steps; the
-  sub-steps taken are reported as well.
+  at 18 % of the Rayleigh step, ~410 per flow step, while in reach of a wall), 50 ms so that only
+  the particles near a wall are in contact. Throughput counts flow steps; the mean number of
+  sub-steps per flow step is reported (``sub/step``).
 
 The numpy baseline is the same flow step vectorised over particles in numpy (field, Re, Cd·Re,
 exponential update; for ``walls`` also the 6 plane gaps and a Hertz normal force on the particles in
@@ -30,14 +31,19 @@ from fullmodels.dem import contacts as C  # noqa: E402
 from fullmodels.dem import fields, tracking  # noqa: E402
 
 RHO_F, MU = tracking.WATER.rho, tracking.WATER.mu
-D, RHO_P, DT, OMEGA = 1e-3, 1400.0, 1e-3, 20.0
+D, RHO_P, DT, OMEGA = 1e-3, 1400.0, 1e-3, 2.0
 G = np.array([0.0, 0.0, -9.81])
 BOX = 0.05
+ZGRID = 0.2
 
 
 def make_particles(n, seed=0):
+    # inside the disk r < 0.7 BOX, |z| < 0.6 BOX: in the slow rotation (2 rad/s) the particles stay
+    # inside the grid for the whole run (settling 0.06 m/s x <= 2 s stays inside |z| < ZGRID)
     rng = np.random.default_rng(seed)
-    x = rng.uniform(-0.8 * BOX, 0.8 * BOX, (n, 3))
+    r = 0.7 * BOX * np.sqrt(rng.uniform(0, 1, n))
+    th = rng.uniform(0, 2 * np.pi, n)
+    x = np.column_stack([r * np.cos(th), r * np.sin(th), rng.uniform(-0.6, 0.6, n) * BOX])
     return tracking.Particles.create(x, D, RHO_P)
 
 
@@ -151,8 +157,8 @@ def main(argv=None):
     import numba
 
     sizes = (10_000, 100_000) if args.quick else (10_000, 1_000_000)
-    grid = fields.Gridded.sample(fields.SolidBodyRotation(OMEGA), (-BOX,) * 3, (BOX,) * 3,
-                                 (65, 65, 65))
+    grid = fields.Gridded.sample(fields.SolidBodyRotation(OMEGA), (-BOX, -BOX, -ZGRID),
+                                 (BOX, BOX, ZGRID), (65, 65, 65))
     nthreads = numba.config.NUMBA_NUM_THREADS
     # warm-up (compile / load the cache) outside the timings
     for fld in (None, grid):
@@ -177,6 +183,9 @@ def main(argv=None):
             print(f"{case:10s} {n:9d} {nps:10.3g} {one:12.3g} {allt:11.3g} {ratio:8.1f} "
                   f"{'' if target is None else f'{target:.0e}':>7s} {ok:4s} {sub:8.2f}"
                   f"  {'PASS' if ratio >= 10 else 'FAIL'} (>= 10x numpy)")
+            if sub < 0.99:
+                print(f"{'':10s} warning: only {sub:.2f} flow steps per particle-step were taken "
+                      "(particles left the field); the rate above is inflated")
             rows.append((case, n, nps, one, allt, sub))
     return rows
 
