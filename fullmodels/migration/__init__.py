@@ -1,7 +1,9 @@
 """Elastic-particle lateral migration in a square duct (seed 003, SPEC §3, issue 4).
 
 Public API: :func:`run_point` (calibration entry point), :func:`quasi_steady_velocity`,
+:func:`focusing_length`,
 :func:`trajectory`, :class:`~fullmodels.migration.particle.ElasticParticle`,
 :class:`~fullmodels.migration.duct.SquareDuctFlow`. numba is imported by the kernels only.
 """
-from .migration import WALLS, available_distance, quasi_steady_velocity, run_point, trajectory  # noqa: F401
+from .migration import (  # noqa: F401
+    WALLS, available_distance, focusing_length, quasi_steady_velocity, run_point, trajectory)
