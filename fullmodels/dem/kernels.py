@@ -33,8 +33,11 @@ NEEDS_GRAD = F_PRESSURE | F_VMASS | F_SAFFMAN | F_MAGNUS | F_TORQUE
 W_PLANE, W_CYLINDER, W_MESH, W_OUTLET = 0, 1, 2, 3
 EXIT_NONE, EXIT_FIELD = -1, -2
 
-_jit = numba.njit(cache=True)
-_jit_inline = numba.njit(cache=True, inline="always")
+# fast-math without 'nnan'/'ninf' (NaN/inf tests must survive): reassociation, contraction (FMA),
+# reciprocal and approximate-function flags
+FASTMATH = {"reassoc", "contract", "arcp", "afn"}
+_jit = numba.njit(cache=True, fastmath=FASTMATH)
+_jit_inline = numba.njit(cache=True, inline="always", fastmath=FASTMATH)
 
 _cdre_funcs = [_jit(law.cdre_fn) for law in sorted(_drag.DRAG_LAWS.values(),
                                                       key=lambda l: l.law_id)]
@@ -753,7 +756,7 @@ def _advance_block(i0, i1, nsolid, x, v, w, d, rho_p, Ep, nup, active, kind, fp,
                         rec_v[r, i, c] = v[i, c]
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, parallel=True, fastmath=FASTMATH)
 def track_independent(x, v, w, d, rho_p, Ep, nup, active,
                       kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
                       wt, wp, wm, tris, clamp, dt, nsteps, nsub, reach_factor, t0,
