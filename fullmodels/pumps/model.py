@@ -133,7 +133,12 @@ def _fcm_system(solver, radius, dipole, wall_rule):
         from fullmodels.fcm import FCMSystem
     except ImportError as exc:  # the FCM layer is built by another helper; never fake it
         raise RuntimeError(f"the FCM layer fullmodels.fcm is not available: {exc}") from exc
-    return FCMSystem(solver, radius, dipole=dipole, wall_rule=wall_rule)
+    import inspect
+
+    kw = {}
+    if "extrapolate" in inspect.signature(FCMSystem).parameters:
+        kw["extrapolate"] = True      # warm start by linear extrapolation along the smooth phase sweep
+    return FCMSystem(solver, radius, dipole=dipole, wall_rule=wall_rule, **kw)
 
 
 def full_period_series(kin, X):
