@@ -9,10 +9,12 @@ Faucheux & Libchaber, Phys. Rev. E 49 (1994) 5158; coefficients not re-derived h
   ``1 - 1.004 x + 0.418 x^3 + 0.21 x^4 - 0.169 x^5``, x = a/l;
 * quarter plane, distance l to the nearer wall and 3 l to the farther one (H = 4 l):
   ``1 - 0.6526 x + 0.1475 x^3 - 0.131 x^4 - 0.0644 x^5``, x = a/l.
-Both series are asymptotic in a/l; the single-wall series
-``1 - 9/16 x + 1/8 x^3 - 45/256 x^4 - 1/16 x^5`` (x = a/h) is reported for context only: a truly
-semi-infinite domain needs the far wall removed, which a finite box cannot do, and the far wall at
-3 l still changes the mobility by ~5% at l = 2a, far more than a correction could be trusted for.
+Both series are asymptotic in a/l. The single-wall series ``1 - 9/16 x + 1/8 x^3 - 45/256 x^4 -
+1/16 x^5`` (x = a/h) needs the far wall removed, which a finite box cannot do (at H = 4h it still
+changes the mobility by ~5%): the full level extrapolates the sphere at h = 2a in slits of height
+H = 8a, 12a, 16a to H -> infinity, ``V(H) = V_inf - c H^-p`` with the order p fitted from the three
+runs (measured p ~ 2.4; exploratory -- the fitted-order extrapolation is itself uncertain by a
+few 0.1%), as the separate result ``fcm-wall-mobility-single``.
 
 Periodic images in x, y: the doubly periodic slit differs from the laterally unbounded one by
 ``delta = 6 pi a (3/(2 A H^3)) <z(H-z)>^2`` (A = Lxy^2, ``<.>`` over the z-marginal of the monopole
@@ -77,6 +79,33 @@ def compute(kind, l_over_a, lateral_over_H, sigma_over_h, a=1.0, mu=1.0, wall_ru
     return V - d, info
 
 
+def single_wall_extrapolation(h_over_a=2.0, heights=(8.0, 12.0, 16.0), lateral_over_H=2.0, sigma_over_h=0.9):
+    """Sphere at distance h from the bottom wall of slits of growing height H (far wall at H - h),
+    extrapolated to H -> infinity by fitting ``V(H) = V_inf - c H^-p`` through three heights
+    (Richardson extrapolation with the order p estimated from the data). Returns (V_inf, details)."""
+    from scipy.optimize import brentq
+
+    from fullmodels.fcm.theory import slit_periodic_correction
+
+    a, z0 = 1.0, h_over_a
+    V, runs = [], []
+    for H in heights:
+        Lxy = lateral_over_H * H
+        nz, nx = cells_for(H, a, sigma_over_h), cells_for(Lxy, a, sigma_over_h)
+        mesh, solver, fcm, ts = make_system((Lxy, Lxy, H), (nx, nx, nz), (True, True, False), a, tol=1e-4)
+        t0 = time.perf_counter()
+        res = fcm.mobility([[0.5 * Lxy + 0.123 * a, 0.5 * Lxy - 0.081 * a, z0]], [[1.0, 0.0, 0.0]])
+        v = float(res.velocities[0, 0]) * 6 * math.pi * a - slit_periodic_correction(z0, H, a, Lxy * Lxy)
+        V.append(v)
+        runs.append(dict(run_info(res, mesh, fcm, ts, time.perf_counter() - t0), H=H, Lxy=Lxy, V=v))
+        del mesh, solver, fcm
+    (H1, H2, H3), (V1, V2, V3) = heights, V
+    ratio = (V2 - V1) / (V3 - V2)
+    p = brentq(lambda q: (H1 ** -q - H2 ** -q) / (H2 ** -q - H3 ** -q) - ratio, 0.3, 8.0)
+    c = (V3 - V2) / (H2 ** -p - H3 ** -p)
+    return V3 + c * H3 ** -p, {"runs": runs, "fitted_order_p": p, "note": "V(H) = V_inf - c H^-p through 3 heights"}
+
+
 @register("fcm-wall-mobility")
 def case(level):
     from fullmodels.fcm.theory import faxen_midplane_parallel, faxen_wall_parallel
@@ -91,7 +120,14 @@ def case(level):
         if kind == "quarter":
             info["single_wall_faxen_for_context"] = faxen_wall_parallel(1 / l)
         det[key] = info
-    return [result("fcm-wall-mobility",
-                   {"quantity": "6 pi mu a V / F, parallel to the walls", "dipole": True, "wall_rule": "truncate",
-                    "sigma1_over_h": p["sigma_over_h"], "lateral": "periodic, image term subtracted"},
-                   comp, ref, TOLERANCE, SOURCE, det)]
+    out = [result("fcm-wall-mobility",
+                  {"quantity": "6 pi mu a V / F, parallel to the walls", "dipole": True, "wall_rule": "truncate",
+                   "sigma1_over_h": p["sigma_over_h"], "lateral": "periodic, image term subtracted"},
+                  comp, ref, TOLERANCE, SOURCE, det)]
+    if level == "full":     # one wall: far wall removed by extrapolation in the slit height (3 runs, <= 1.7M DOFs)
+        v, d = single_wall_extrapolation()
+        out.append(result("fcm-wall-mobility-single", {"h_over_a": 2.0, "heights_over_a": [8, 12, 16],
+                                                       "lateral": "2H, image term subtracted"},
+                          {"single wall h/a=2.0": v}, {"single wall h/a=2.0": faxen_wall_parallel(0.5)},
+                          TOLERANCE, "Faxen (1923) single-wall series, Happel & Brenner (1965) eq. 7-4.28", d))
+    return out
