@@ -443,7 +443,7 @@ def fit_campaign(records, out, spec, **hyper):
 
 
 def migration_plan(betas, cas, n_positions, seed=0, position_max=0.95,
-                   diagonal=(0.1, 0.5, 0.95)):
+                   diagonal=(0.03, 0.1, 0.3, 0.6, 0.95)):
     """Points (beta, ca, y, z): every (β, Ca_e) of the two lists times ``n_positions`` scrambled
     Sobol' positions in the half-quadrant 0 <= z <= y <= position_max · d, d = (1 - β)/2 (the
     other seven eighths follow by symmetry), plus points on the diagonal y = z at the fractions

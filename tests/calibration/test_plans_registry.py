@@ -85,7 +85,7 @@ def test_physical_campaign_registers_through_its_adaptor(tmp_path, monkeypatch):
         spec = campaign_migration.register_migration()
         assert registry.get("migration") is spec and spec.model_version.startswith("src-")
         result, path = registry.calibrate("migration", "quick", tmp_path, workers=0)
-        assert result.complete and len(result.ran) == 2 * 3 * (8 + 3)
+        assert result.complete and len(result.ran) == 2 * 3 * (8 + 5)
         assert set(seen) == {"coarse"}
         import rom
         r = rom.focusing_length(0.3, 0.1, artifact=path)
