@@ -8,7 +8,8 @@
 2. Surrogate evaluation rate (evaluations per second, 1e6 points) of rom.migration_velocity
    (fixed and varying parameters), rom.focusing_length (table and quadrature) and
    rom.pump_flow_rate, on toy artifacts; target >= 1e6/s.
-3. "Full model" vs surrogate time per point (toy model only, until the real ones exist).
+3. Toy "full model" point vs one surrogate query (real full-model points: their records carry
+   elapsed_s; run partrom calibrate NAME --plan quick).
 
     python bench/calibrate.py [--points 16] [--cost 0.25] [--mode spin|sleep] [--json]
 """
@@ -132,7 +133,7 @@ def main(argv=None):
         print(f"  {k:42s} {v['evaluations_per_s']:10.3g} /s  ({v['seconds_per_call'] * 1e3:.3g} "
               f"ms per call of {v['n']})")
     print(f"toy 'full model' point / one surrogate query: {res['toy_model_vs_surrogate_time_ratio']:.3g}"
-          f" (the real full models are not plugged in yet)")
+          f" (toy point cost set by --cost; time real full-model points with partrom calibrate)")
     return 0
 
 
