@@ -6,6 +6,7 @@ mesh, so the FCM overhead is reported as a ratio (FCM-coupled solve time / plain
 
     python bench/pumps.py                         # coarse, medium, fine; 16 phases; peristaltic
     python bench/pumps.py --resolutions fine --phases 16 --design peristaltic --json
+    python bench/pumps.py --design gear --resolutions coarse,medium --phases 8   # figure-8 cavity
 """
 import argparse
 import json
@@ -30,8 +31,10 @@ def main(argv=None):
     rows = []
     for res in args.resolutions.split(","):
         params = dict(design=args.design, resolution=res, phases=args.phases, dipole=not args.no_dipole)
+        if args.design == "gear":
+            params["cavity"] = "figure8"
         kin = build_kinematics(params)
-        mesh = build_mesh(kin, res)
+        mesh = build_mesh(kin, res, cavity="figure8" if args.design == "gear" else "none")
         t0 = time.perf_counter()
         solver = get_solver(mesh, 1e-3)            # cached: run_pump below reuses it
         setup = time.perf_counter() - t0
