@@ -15,11 +15,16 @@ from . import commands
 from .errors import OutOfDomainError, UsageError
 
 
+# Whether the argument vector being parsed asks for JSON: argparse reports usage errors before
+# ``args.json`` exists, and in-process callers pass their own argv, not sys.argv.
+_json_requested = False
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse exits 2 on bad usage already; make its message one line and JSON-aware."""
 
     def error(self, message):
-        _fail(2, message, json_mode="--json" in sys.argv[1:])
+        _fail(2, message, json_mode=_json_requested)
 
 
 def _fail(code, message, json_mode=False):
@@ -57,7 +62,9 @@ def build_parser():
 
 
 def main(argv=None):
+    global _json_requested
     argv = sys.argv[1:] if argv is None else list(argv)
+    _json_requested = "--json" in argv
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command is None:

@@ -382,3 +382,18 @@ def test_fuzz_reached_every_exit_code():
     for cmd in ("calibrate", "validate"):
         print(cmd, COUNTS.get(cmd))
         assert COUNTS.get(cmd, {}).get(0, 0) >= 5, (cmd, COUNTS.get(cmd))
+
+
+def test_usage_error_is_json_when_argv_asks_for_it_in_process(capsys):
+    """main(argv) decides JSON from its own argv, not from sys.argv."""
+    import json
+
+    import pytest
+
+    from cli.main import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["verify", "--level", "nonsense", "--json"])
+    assert exc.value.code == 2
+    out = json.loads(capsys.readouterr().out)
+    assert out["exit_code"] == 2 and "--level" in out["error"]
