@@ -8,14 +8,17 @@ pass/fail and the reference's source. Exit 0 if every case passes, 1 otherwise."
 EPILOG = """examples:
   partrom verify                       # every case at the fast (test-suite) resolutions
   partrom verify duct-poiseuille --json
-  partrom verify --level full          # resolutions of the README validation table"""
+  partrom verify --level full --markdown   # regenerate the README validation table"""
 
 
 def add_args(p):
     p.add_argument("cases", nargs="*", metavar="CASE", help="case names (default: all)")
     p.add_argument("--level", choices=("fast", "full"), default="fast",
                    help="resolution level (default: fast)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    out = p.add_mutually_exclusive_group()
+    out.add_argument("--json", action="store_true", help="print one JSON object")
+    out.add_argument("--markdown", action="store_true",
+                     help="print the README's validation table (computed, reference, error, source)")
 
 
 def _fmt(v):
@@ -32,7 +35,15 @@ def run(args):
     from fullmodels.verification import run_cases
 
     results = run_cases(args.cases, level=args.level)
-    if args.json:
+    if args.markdown:
+        print(f"| case | parameters | computed | reference | rel. error | tolerance | pass | source |")
+        print("|---|---|---|---|---|---|---|---|")
+        for r in results:
+            cells = [r.name, _fmt(r.parameters), _fmt(r.computed), _fmt(r.reference),
+                     f"{r.rel_error:.2e}", f"{r.tolerance:.1e}", "yes" if r.passed else "**no**",
+                     r.source]
+            print("| " + " | ".join(c.replace("|", "/") for c in cells) + " |")
+    elif args.json:
         keys = ("name", "parameters", "computed", "reference", "rel_error", "tolerance",
                 "passed", "source")
         print(json.dumps({"cases": [{k: getattr(r, k) for k in keys} for r in results]}))
