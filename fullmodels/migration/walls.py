@@ -15,11 +15,13 @@ force-free particle's disturbance decays exponentially along a duct, so u_w = -u
 caps at |x| = L/2 differs from the infinite duct by terms ~exp(-π L/2) (L is checked in the tests
 by doubling).
 
-Inhomogeneous Dirichlet data by lifting (the solver `fullmodels.fem.stokes.StokesSolver` eliminates
-wall nodes): with u = w + u_D, u_D nonzero only on wall nodes, the free unknowns solve
-[µK_ff Bᵀ; B_f 0][w; p] = [-µ K_fw u_D; -B_w u_D]. The closed box fixes the pressure only up to a
-constant, whose compatibility condition Σ(continuity rhs) = 0 holds for the exact data
-(∮ u_free·n = 0) and is imposed on the discrete data by removing the mean.
+Inhomogeneous Dirichlet data by lifting, done by the solver's public API
+(``StokesSolver.solve(wall_velocity=...)``, docs/fem.md): with u = w + u_D, u_D nonzero only on
+wall nodes, the free unknowns solve [µK_ff Bᵀ; B_f 0][w; p] = [-µ K_fw u_D; -B_w u_D]. The closed
+box fixes the pressure only up to a constant, whose compatibility condition Σ(continuity rhs) = 0
+holds for the exact data (∮ u_free·n = 0) and is imposed on the discrete data by removing the
+mean (the solver reports the removed discrete net outflow as ``info["wall_flux"]``; kept here in
+``wall_fluxes``).
 
 Coupling in time: the correction is *lagged*: recomputed from the current node forces every
 ``update_every`` time steps (see particle.simulate) and held fixed in between (it changes on the
@@ -36,7 +38,6 @@ from . import kernels
 
 class DuctWallCorrection:
     def __init__(self, length=2.0, cells=(16, 8, 8), tol=1e-5, mu=1.0):
-        from fullmodels.fem import assembly as asm
         from fullmodels.fem.mesh import BoxMesh
         from fullmodels.fem.stokes import StokesSolver
 
@@ -49,17 +50,13 @@ class DuctWallCorrection:
         self.mu = float(mu)
         t0 = time.perf_counter()
         self.solver = StokesSolver(self.mesh, self.mu, tol=tol, maxiter=1000)
-        wall = self.mesh.wall_nodes()
-        self.wall = np.flatnonzero(wall)
-        self.free = self.solver.free
-        Kfull = asm.tensor_laplacian(self.mesh, restrict=False).tocsr()
-        self.K_fw = Kfull[self.free][:, self.wall].tocsr()
-        Bfull = asm.tensor_divergence(self.mesh, restrict=False)
-        self.B_w = [B.tocsr()[:, self.wall] for B in Bfull]
+        self.wall = np.flatnonzero(self.mesh.wall_nodes())
         self.wall_points = np.ascontiguousarray(self.mesh.node_coordinates()[self.wall])
+        self._data = np.zeros((self.mesh.n_nodes, 3))   # nodal wall data (wall rows used)
         self.setup_time = time.perf_counter() - t0
         self.field = None           # nodal correction velocity (n_nodes, 3)
-        self._x0 = None
+        self._x0 = None             # previous StokesSolution (warm start)
+        self.wall_fluxes = []
         self.axial_origin = 0.0
         self.solves = 0
         self.iterations = []
@@ -67,29 +64,17 @@ class DuctWallCorrection:
 
     # ------------------------------------------------------------------------------------------
     def solve_dirichlet(self, data):
-        """Stokes field in the box with velocity ``data (n_wall, 3)`` on the walls."""
-        from fullmodels.fem.krylov import fgmres
-
-        s = self.solver
-        nf3 = 3 * s.n_free
-        rhs = np.zeros(nf3 + self.mesh.n_vertices)
-        rhs[:nf3] = (-self.mu * (self.K_fw @ data)).ravel()
-        rp = -sum(B @ data[:, c] for c, B in enumerate(self.B_w))
-        rhs[nf3:] = rp - rp.mean()
+        """Stokes field in the box with velocity ``data (n_wall, 3)`` on the walls (rows in the order
+        of ``self.wall``), warm-started from the previous solve."""
+        self._data[self.wall] = data
         t0 = time.perf_counter()
-        from threadpoolctl import threadpool_limits
-
-        with threadpool_limits(limits=1, user_api="blas"):
-            x, info = fgmres(s._matvec, s._precond, rhs, x0=self._x0, tol=s.tol, maxiter=s.maxiter,
-                             restart=s.restart)
+        sol = self.solver.solve(wall_velocity=self._data, x0=self._x0)
         self.solve_time += time.perf_counter() - t0
         self.solves += 1
-        self.iterations.append(int(info["iterations"]))
-        self._x0 = x
-        u = np.zeros((self.mesh.n_nodes, 3))
-        u[self.free] = x[:nf3].reshape(-1, 3)
-        u[self.wall] = data
-        return u
+        self.iterations.append(int(sol.info["iterations"]))
+        self.wall_fluxes.append(float(sol.info["wall_flux"]))
+        self._x0 = sol
+        return sol.velocity
 
     def update(self, x, f, centroid, sigma):
         """Recompute the correction from node positions ``x`` and forces ``f`` (particle frame:
