@@ -672,78 +672,89 @@ def _substeps(i, ns, h, t, x, v, w, d, rho_p, Ep, nup, m, me, I, kind, fp, grid,
 BLOCK = 64   # particles advanced together step by step: independent work hides exp/pow latency
 
 
+@_jit_inline
+def _gap(wt, wp, tris, x0, x1, x2, R):
+    """Gap only (as :func:`wall_gap`), planes and outlets inline: the per-step reach tests."""
+    if wt == W_PLANE or wt == W_OUTLET:
+        return (x0 - wp[0]) * wp[3] + (x1 - wp[1]) * wp[4] + (x2 - wp[2]) * wp[5] - R
+    return wall_gap(wt, wp, tris, x0, x1, x2, R)[0]
+
+
+@_jit   # not inline='always': numba's inliner rejects calls with > 30 arguments (CALL_FUNCTION_EX)
+def _particle_step(i, t, nsolid, x, v, w, d, rho_p, Ep, nup, kind, fp, grid, law, dp, flags, cvm,
+                   g, Om, rho_f, mu, midpoint, wt, wp, wm, tris, clamp, dt, nsub, reach_factor,
+                   spr, incont, Fc, Tc, log, nlog, peakF, exit_id, exit_t, re_max, nsubsteps):
+    """One flow step of particle i from time t; True if it left (field or outlet)."""
+    nw = wt.shape[0]
+    R = 0.5 * d[i]
+    # within reach of a (non-outlet) wall at the start (gap < path bound over the step)?
+    near = False
+    if nsolid > 0:
+        sp = math.sqrt(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2)
+        reach = reach_factor * sp * dt + 1e-3 * R
+        for k in range(nw):
+            if wt[k] != W_OUTLET:
+                if _gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R) < reach:
+                    near = True
+                    break
+    if not near:
+        # one flow step; redone with sub-steps if it ends in contact
+        xs0, xs1, xs2 = x[i, 0], x[i, 1], x[i, 2]
+        vs0, vs1, vs2 = v[i, 0], v[i, 1], v[i, 2]
+        ws0, ws1, ws2 = w[i, 0], w[i, 1], w[i, 2]
+        ok, Re = _flow_step(i, x, v, w, dt, kind, fp, grid, law, dp, flags, cvm, g, Om,
+                            rho_f, mu, d[i], rho_p[i], midpoint)
+        ex = -1
+        if ok:
+            for k in range(nw):
+                gk = _gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)
+                if wt[k] == W_OUTLET:
+                    if gk + R < 0.0 and ex < 0:
+                        ex = k
+                elif gk < 0.0:
+                    near = True
+        if not near:
+            nsubsteps[i] += 1
+            if not ok:
+                exit_id[i] = EXIT_FIELD
+                exit_t[i] = t + dt
+                return True
+            if ex >= 0:
+                exit_id[i] = ex
+                exit_t[i] = t + dt
+                return True
+            if Re > re_max[i]:
+                re_max[i] = Re
+            return False
+        x[i, 0], x[i, 1], x[i, 2] = xs0, xs1, xs2
+        v[i, 0], v[i, 1], v[i, 2] = vs0, vs1, vs2
+        w[i, 0], w[i, 1], w[i, 2] = ws0, ws1, ws2
+    m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
+    cv = cvm if (flags & F_VMASS) else 0.0
+    me = m + cv * rho_f * math.pi * d[i] ** 3 / 6.0
+    I = 0.1 * m * d[i] * d[i]
+    ns = nsub[i]
+    nsubsteps[i] += ns
+    return _substeps(i, ns, dt / ns, t, x, v, w, d, rho_p, Ep, nup, m, me, I, kind, fp, grid, law,
+                     dp, flags, cvm, g, Om, rho_f, mu, midpoint, wt, wp, wm, tris, clamp, spr,
+                     incont, Fc, Tc, log, nlog, peakF, exit_id, exit_t, re_max)
+
+
 @_jit
 def _advance_block(i0, i1, nsolid, x, v, w, d, rho_p, Ep, nup, active, kind, fp, grid, law, dp,
                    flags, cvm, g, Om, rho_f, mu, midpoint, wt, wp, wm, tris, clamp, dt, nsteps,
                    nsub, reach_factor, t0, record_every, rec_x, rec_v, spr, incont, Fc, Tc, log,
                    nlog, peakF, exit_id, exit_t, re_max, nsubsteps):
     """All flow steps of particles i0..i1-1, step by step (serial; blocks run in parallel)."""
-    nw = wt.shape[0]
     cnt = 0
     for step in range(nsteps):
+        t = t0 + step * dt
         for i in range(i0, i1):
             if active[i]:
-                gone = False
-                for _once in range(1):   # one pass; "break" ends the step early
-                    R = 0.5 * d[i]
-                    t = t0 + step * dt
-                    # within reach of a (non-outlet) wall at the start (gap < path bound over the step)?
-                    near = False
-                    if nsolid > 0:
-                        sp = math.sqrt(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2)
-                        reach = reach_factor * sp * dt + 1e-3 * R
-                        for k in range(nw):
-                            if wt[k] != W_OUTLET:
-                                if wall_gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)[0] < reach:
-                                    near = True
-                                    break
-                    if not near:
-                        # one flow step; redone with sub-steps if it ends in contact
-                        xs0, xs1, xs2 = x[i, 0], x[i, 1], x[i, 2]
-                        vs0, vs1, vs2 = v[i, 0], v[i, 1], v[i, 2]
-                        ws0, ws1, ws2 = w[i, 0], w[i, 1], w[i, 2]
-                        ok, Re = _flow_step(i, x, v, w, dt, kind, fp, grid, law, dp, flags, cvm, g, Om,
-                                            rho_f, mu, d[i], rho_p[i], midpoint)
-                        ex = -1
-                        if ok:
-                            for k in range(nw):
-                                gk = wall_gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)[0]
-                                if wt[k] == W_OUTLET:
-                                    if gk + R < 0.0 and ex < 0:
-                                        ex = k
-                                elif gk < 0.0:
-                                    near = True
-                        if near:
-                            x[i, 0], x[i, 1], x[i, 2] = xs0, xs1, xs2
-                            v[i, 0], v[i, 1], v[i, 2] = vs0, vs1, vs2
-                            w[i, 0], w[i, 1], w[i, 2] = ws0, ws1, ws2
-                        else:
-                            nsubsteps[i] += 1
-                            if not ok:
-                                exit_id[i] = EXIT_FIELD
-                                exit_t[i] = t + dt
-                                gone = True
-                                break
-                            if ex >= 0:
-                                exit_id[i] = ex
-                                exit_t[i] = t + dt
-                                gone = True
-                                break
-                            if Re > re_max[i]:
-                                re_max[i] = Re
-                            break
-                    m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
-                    cv = cvm if (flags & 2) else 0.0
-                    me = m + cv * rho_f * math.pi * d[i] ** 3 / 6.0
-                    I = 0.1 * m * d[i] * d[i]
-                    ns = nsub[i]
-                    nsubsteps[i] += ns
-                    gone = _substeps(i, ns, dt / ns, t, x, v, w, d, rho_p, Ep, nup, m, me, I,
-                                     kind, fp, grid, law, dp, flags, cvm, g, Om, rho_f, mu, midpoint,
-                                     wt, wp, wm, tris, clamp, spr, incont, Fc, Tc, log, nlog, peakF,
-                                     exit_id, exit_t, re_max)
-                    break
-                if gone:
+                if _particle_step(i, t, nsolid, x, v, w, d, rho_p, Ep, nup, kind, fp, grid, law,
+                                  dp, flags, cvm, g, Om, rho_f, mu, midpoint, wt, wp, wm, tris,
+                                  clamp, dt, nsub, reach_factor, spr, incont, Fc, Tc, log, nlog,
+                                  peakF, exit_id, exit_t, re_max, nsubsteps):
                     active[i] = False
         cnt += 1
         if cnt == record_every:
@@ -777,6 +788,110 @@ def track_independent(x, v, w, d, rho_p, Ep, nup, active,
                        wt, wp, wm, tris, clamp, dt, nsteps, nsub, reach_factor, t0,
                        record_every, rec_x, rec_v, spr, incont, Fc, Tc, log, nlog, peakF,
                        exit_id, exit_t, re_max, nsubsteps)
+
+
+# ------------------------------------------------------------------------------------------
+# specialised driver: no walls, only drag + body forces, inertial frame, 'analytic' scheme
+# ------------------------------------------------------------------------------------------
+
+def _make_free_kernel(LAW, KIND):
+    """Driver specialised to drag law ``LAW`` and field kind ``KIND`` (both compile-time constants
+    of the closure, so ``cdre`` and ``field_eval`` fold to the one law / field: no per-particle
+    dispatch). Same physics as :func:`track_independent` in the case it covers (see
+    :func:`free_kernel`); state in structure-of-arrays layout X, V (3, n)."""
+
+    @numba.njit(cache=True, parallel=True, fastmath=FASTMATH)
+    def track_free(X, V, d, rho_p, active, fp, grid, dp, gw, g, rho_f, mu, dt, nsteps, t0,
+                   record_every, rec_x, rec_v, exit_id, exit_t, re_max, nsubsteps):
+        n = X.shape[1]
+        nblocks = (n + BLOCK - 1) // BLOCK
+        g0, g1, g2 = g[0], g[1], g[2]
+        for b in numba.prange(nblocks):
+            i0 = b * BLOCK
+            i1 = min(n, i0 + BLOCK)
+            nb = i1 - i0
+            # per-particle constants, hoisted out of the step loop
+            cre = np.empty(nb)      # Re per unit slip speed: rho_f d / mu
+            kb = np.empty(nb)       # B per unit Cd*Re: (3 pi mu d / 24) / m
+            ga0 = np.empty(nb)      # body-force acceleration (m gw0 - mf gw1) g / m
+            ga1 = np.empty(nb)
+            ga2 = np.empty(nb)
+            rmax = np.empty(nb)
+            nst = np.zeros(nb, np.int64)
+            for j in range(nb):
+                i = i0 + j
+                vol = math.pi * d[i] * d[i] * d[i] / 6.0
+                m = rho_p[i] * vol
+                mf = rho_f * vol
+                ime = 1.0 / m
+                cre[j] = rho_f * d[i] / mu
+                kb[j] = 3.0 * math.pi * mu * d[i] / 24.0 * ime
+                c = (gw[0] * m - gw[1] * mf) * ime
+                ga0[j] = c * g0
+                ga1[j] = c * g1
+                ga2[j] = c * g2
+                rmax[j] = re_max[i]
+            cnt = 0
+            for step in range(nsteps):
+                for j in range(nb):
+                    i = i0 + j
+                    if not active[i]:
+                        continue
+                    x0, x1, x2 = X[0, i], X[1, i], X[2, i]
+                    r = field_eval(KIND, fp, grid, x0, x1, x2)
+                    nst[j] += 1
+                    if not r[0]:
+                        exit_id[i] = EXIT_FIELD
+                        exit_t[i] = t0 + step * dt + dt
+                        active[i] = False
+                        continue
+                    u0, u1, u2 = r[1], r[2], r[3]
+                    v0, v1, v2 = V[0, i], V[1, i], V[2, i]
+                    s0 = u0 - v0
+                    s1 = u1 - v1
+                    s2 = u2 - v2
+                    Re = cre[j] * math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+                    B = kb[j] * cdre(LAW, Re, dp)
+                    a0 = B * u0 + ga0[j]
+                    a1 = B * u1 + ga1[j]
+                    a2 = B * u2 + ga2[j]
+                    p1, p2, e = _phi(B * dt)
+                    X[0, i] = x0 + dt * (v0 * p1 + a0 * dt * p2)
+                    X[1, i] = x1 + dt * (v1 * p1 + a1 * dt * p2)
+                    X[2, i] = x2 + dt * (v2 * p1 + a2 * dt * p2)
+                    V[0, i] = v0 * e + a0 * dt * p1
+                    V[1, i] = v1 * e + a1 * dt * p1
+                    V[2, i] = v2 * e + a2 * dt * p1
+                    rmax[j] = max(rmax[j], Re)
+                cnt += 1
+                if cnt == record_every:
+                    cnt = 0
+                    rr = (step + 1) // record_every
+                    for i in range(i0, i1):
+                        if active[i]:
+                            for c in range(3):
+                                rec_x[rr, i, c] = X[c, i]
+                                rec_v[rr, i, c] = V[c, i]
+            for j in range(nb):
+                re_max[i0 + j] = rmax[j]
+                nsubsteps[i0 + j] += nst[j]
+
+    return track_free
+
+
+_FREE_KERNELS = {}
+
+
+def free_kernel(law, kind):
+    """The driver specialised to drag law id ``law`` and field kind ``kind`` (built on first use,
+    compiled once and cached on disk per pair). It covers runs without walls, with only drag,
+    gravity and buoyancy (no force that needs the velocity gradient), in an inertial frame, with
+    the ``analytic`` scheme; :func:`track_independent` handles everything else."""
+    key = (int(law), int(kind))
+    k = _FREE_KERNELS.get(key)
+    if k is None:
+        k = _FREE_KERNELS[key] = _make_free_kernel(*key)
+    return k
 
 
 # ------------------------------------------------------------------------------------------

@@ -300,7 +300,20 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     if threads is not None:
         numba.set_num_threads(int(threads))
     try:
-        if particle_contacts is None:
+        free = (particle_contacts is None and nw == 0 and scheme == "analytic"
+                and not (flags & K.NEEDS_GRAD) and not np.any(Om != 0.0))
+        if free:
+            # specialised structure-of-arrays driver (no walls, drag + body forces only)
+            X = np.ascontiguousarray(x.T)
+            V = np.ascontiguousarray(v.T)
+            gw = np.array([float(bool(flags & K.F_GRAVITY)), float(bool(flags & K.F_BUOYANCY))])
+            K.free_kernel(law.law_id, kind)(
+                X, V, particles.d, particles.rho, active, fp, grid, dp, gw, g, float(fluid.rho),
+                float(fluid.mu), float(dt), nsteps, 0.0, record_every, rec_x, rec_v, exit_id,
+                exit_t, re_max, nss)
+            x[:] = X.T
+            v[:] = V.T
+        elif particle_contacts is None:
             K.track_independent(x, v, w, particles.d, particles.rho, particles.E, particles.nu,
                                 active, kind, fp, grid, law.law_id, dp, flags, float(cvm), g, Om,
                                 float(fluid.rho), float(fluid.mu), scheme == "midpoint",
