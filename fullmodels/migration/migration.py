@@ -33,6 +33,12 @@ import numpy as np
 from .duct import SquareDuctFlow
 from .particle import ElasticParticle, simulate
 
+# Version of the model's results, read by the calibration registry (calibration/campaign_migration.py:
+# run_point.model_version or fullmodels.migration.MODEL_VERSION; without it the source is hashed and
+# every edit invalidates campaign records). Bump it when a change of the physics or numerics changes
+# results (docs/migration.md, "Model version"); refactors that give the same numbers keep it.
+MODEL_VERSION = "migration-1.0.0"
+
 WALLS = "none (free-space disturbance; walls only through the undisturbed duct profile)"  # walls="none"
 
 RESOLUTIONS = {"coarse": 4, "medium": 5, "fine": 6, "xfine": 7}   # point shells of the ball mesh
@@ -189,6 +195,9 @@ def run_point(params):
     return quasi_steady_velocity(p["beta"], p["ca"], p["y"], p["z"], resolution=p.get("resolution"),
                                  t_transient=p.get("t_transient"), t_window=p.get("t_window"),
                                  dt=p.get("dt"), walls=p.get("walls"))
+
+
+run_point.model_version = MODEL_VERSION
 
 
 def trajectory(beta, ca, start=0.9, y=None, z=None, end=0.01, resolution="coarse", step=0.15,
