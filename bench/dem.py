@@ -10,13 +10,17 @@ in water, dt = 1 ms, solid-body rotation at 2 rad/s):
   the particles near a wall are in contact. Throughput counts flow steps; the mean number of
   sub-steps per flow step is reported (``sub/step``).
 
-The numpy baseline is the same flow step vectorised over particles in numpy (field, Re, Cd·Re,
-exponential update; for ``walls`` also the 6 plane gaps and a Hertz normal force on the particles in
-contact, *without* sub-stepping, so the baseline is cheaper than the real contact step). Targets
-(../shared/SPEC.md, issue 5): >= 2e7 particle-steps/s per core analytic, >= 5e6 trilinear, >= 10x
-numpy. Run: ``python bench/dem.py [--quick]``. The machine may be shared: timings are the best of
-``--repeat`` runs; numpy (single-threaded) and numba at 1 thread are timed in process CPU time (so a
-busy machine does not count against them), numba at all threads in wall time.
+The numpy baseline is the same flow step written idiomatically in numpy, vectorised over the
+particles (field with its bounds check for the grid, Re, Cd·Re, exponential update, running max of
+Re); for ``walls`` also the 6 plane gaps and a Hertz normal force on the particles in contact,
+*without* the reach test and sub-stepping, so that baseline is cheaper than the real contact step.
+Targets (../shared/SPEC.md, issue 5): >= 2e7 particle-steps/s per core analytic, >= 5e6 trilinear,
+>= 10x numpy. Run: ``python bench/dem.py [--quick]``. The machine may be shared: each rate is the
+best of ``--repeat`` runs and is given both in process CPU time (``cpu``: a busy machine does not
+count against it; with all threads it is per core) and in wall time (``wall``); the ratio to numpy
+uses CPU time of both at one thread. The load average is printed before and after.
+The numba rate is end to end (``tracking.track``: set-up, transposes and trajectory arrays
+included); at 1e6 particles enough steps are taken that the set-up is a few per cent.
 """
 import argparse
 import math
@@ -84,19 +88,35 @@ def np_trilinear_u(f, x):
     return u
 
 
-def np_step(x, v, field, dt, walls=False):
+NRM = np.hstack([np.eye(3), -np.eye(3)])        # x @ NRM = -s x_k for the planes at x_k = s BOX
+ES = 1 / ((1 - C.MATERIALS["rubber-seed001"].nu ** 2) / C.MATERIALS["rubber-seed001"].E)
+
+
+def np_step(x, v, field, dt, walls=False, re_max=None):
+    R = D / 2
+    if walls:
+        # reach test before the step, as the numba driver (which sub-steps the near particles; the
+        # baseline only counts them)
+        near = ((BOX - R) + x @ NRM).min(axis=1) < 2.0 * np.sqrt(np.einsum("ij,ij->i", v, v)) * dt \
+            + 1e-3 * R
+        near.sum()
     if field is None:
         u = np.empty_like(x)
         u[:, 0] = -OMEGA * x[:, 1]
         u[:, 1] = OMEGA * x[:, 0]
         u[:, 2] = 0.0
     else:
+        inside = np.all((x >= field.origin) & (x <= field.upper), axis=1)
+        if not inside.all():
+            raise RuntimeError("numpy baseline: a particle left the grid")
         u = np_trilinear_u(field, x)
     vol = math.pi * D ** 3 / 6
     m = RHO_P * vol
     mf = RHO_F * vol
     s = u - v
     re = RHO_F * np.sqrt(np.einsum("ij,ij->i", s, s)) * D / MU
+    if re_max is not None:
+        np.maximum(re_max, re, out=re_max)
     Sp = 3 * math.pi * MU * D * np_sn_cdre(re) / 24
     B = Sp / m
     a = (Sp[:, None] * u + (m - mf) * G) / m
@@ -108,28 +128,26 @@ def np_step(x, v, field, dt, walls=False):
     v *= e[:, None]
     v += a * dt * p1[:, None]
     if walls:
-        R = D / 2
-        E = C.MATERIALS["rubber-seed001"]
-        Es = 1 / ((1 - E.nu ** 2) / E.E)
-        for k in range(3):
-            for sgn in (-1, 1):
-                gap = BOX - sgn * x[:, k] - R
-                hit = gap < 0
-                if hit.any():
-                    dl = -gap[hit]
-                    F = 4 / 3 * Es * np.sqrt(R) * dl ** 1.5
-                    v[hit, k] -= sgn * F / m * dt
+        # the 6 plane gaps after the step (outward normals -s e_k); a Hertz normal kick on overlap
+        gap = (BOX - R) + x @ NRM
+        hit = gap < 0
+        if hit.any():
+            p, k = np.nonzero(hit)
+            F = 4 / 3 * ES * np.sqrt(R) * (-gap[p, k]) ** 1.5
+            v[p, k % 3] -= np.where(k < 3, -1.0, 1.0) * F / m * dt
     return x, v
 
 
 def time_numpy(n, field, steps, walls=False):
     p = make_particles(n)
     x, v = p.x.copy(), p.v.copy()
-    np_step(x, v, field, DT, walls)
+    re_max = np.zeros(n)
+    np_step(x, v, field, DT, walls, re_max)
     c = time.process_time()
+    t = time.perf_counter()
     for _ in range(steps):
-        np_step(x, v, field, DT, walls)
-    return n * steps / (time.process_time() - c)
+        np_step(x, v, field, DT, walls, re_max)
+    return n * steps / (time.process_time() - c), n * steps / (time.perf_counter() - t)
 
 
 def time_numba(n, field, steps, walls, threads, repeat):
@@ -137,16 +155,16 @@ def time_numba(n, field, steps, walls, threads, repeat):
     fld = fields.SolidBodyRotation(OMEGA) if field is None else field
     kw = dict(dt=DT, t_end=steps * DT, drag="schiller-naumann", record_every=steps,
               walls=box_walls() if walls else (), max_impacts=1, threads=threads)
-    best, sub = 0.0, 0.0
+    cpu, wall, sub = 0.0, 0.0, 0.0
     for _ in range(repeat):
         t = time.perf_counter()
         c = time.process_time()
         res = tracking.track(fld, tracking.WATER, p, **kw)
-        # one thread: CPU time of the process (robust to a shared machine); all threads: wall
-        el = (time.process_time() - c) if threads == 1 else (time.perf_counter() - t)
-        best = max(best, n * steps / el)
+        # CPU time of the process, all threads (robust to a shared machine) and wall time
+        cpu = max(cpu, n * steps / (time.process_time() - c))
+        wall = max(wall, n * steps / (time.perf_counter() - t))
         sub = float(res.substeps.sum()) / (n * steps)
-    return best, sub
+    return cpu, wall, sub
 
 
 def main(argv=None):
@@ -165,28 +183,36 @@ def main(argv=None):
         time_numba(100, fld, 2, False, 1, 1)
     time_numba(100, None, 2, True, 1, 1)
     print(f"numba {numba.__version__}, threading layer {numba.config.THREADING_LAYER}, "
-          f"{nthreads} threads available; dt = {DT} s, 1 mm rubber in water")
-    print(f"{'case':10s} {'n':>9s} {'numpy /s':>10s} {'numba 1 thr':>12s} {'numba all':>11s} "
-          f"{'x numpy':>8s} {'target/core':>11s} {'sub/step':>8s}")
+          f"{nthreads} threads available; dt = {DT} s, 1 mm rubber in water; "
+          f"load average {os.getloadavg()[0]:.1f}")
+    print("rates in particle-steps/s; cpu = per core from process CPU time, wall = wall time; "
+          "ratio = numba 1 thread cpu / numpy cpu")
+    print(f"{'case':9s} {'n':>8s} {'numpy cpu':>9s} {'wall':>8s} {'nb1 cpu':>8s} {'wall':>8s} "
+          f"{f'nb{nthreads} cpu':>8s} {'wall':>8s} {'ratio':>6s} {'target/core':>12s} "
+          f"{'sub/step':>8s}")
     rows = []
     for case, fld, walls, target in (("analytic", None, False, 2e7), ("gridded", grid, False, 5e6),
                                      ("walls", None, True, None)):
         for n in sizes:
             steps = max(5, int(2e7 // n)) if not args.quick else max(5, int(2e6 // n))
+            if n >= 1_000_000:
+                steps = 100          # amortise the set-up of the 1e6-particle arrays
             if walls:
                 steps = max(5, min(steps, 50))   # 50 ms: wall checks, first impacts
-            nps = time_numpy(n, fld, max(2, steps // 10), walls)
-            one, sub = time_numba(n, fld, steps, walls, 1, args.repeat)
-            allt, _ = time_numba(n, fld, steps, walls, nthreads, args.repeat)
+            npc, npw = time_numpy(n, fld, max(2, steps // 10), walls)
+            one, onew, sub = time_numba(n, fld, steps, walls, 1, args.repeat)
+            allc, allw, _ = time_numba(n, fld, steps, walls, nthreads, args.repeat)
             ok = "" if target is None else ("PASS" if one >= target else "FAIL")
-            ratio = one / nps
-            print(f"{case:10s} {n:9d} {nps:10.3g} {one:12.3g} {allt:11.3g} {ratio:8.1f} "
-                  f"{'' if target is None else f'{target:.0e}':>7s} {ok:4s} {sub:8.2f}"
+            ratio = one / npc
+            tg = "" if target is None else f"{target:.0e} {ok}"
+            print(f"{case:9s} {n:8d} {npc:9.3g} {npw:8.3g} {one:8.3g} {onew:8.3g} {allc:8.3g} "
+                  f"{allw:8.3g} {ratio:6.1f} {tg:>12s} {sub:8.2f}"
                   f"  {'PASS' if ratio >= 10 else 'FAIL'} (>= 10x numpy)")
             if sub < 0.99:
                 print(f"{'':10s} warning: only {sub:.2f} flow steps per particle-step were taken "
                       "(particles left the field); the rate above is inflated")
-            rows.append((case, n, nps, one, allt, sub))
+            rows.append((case, n, npc, npw, one, onew, allc, allw, sub))
+    print(f"load average {os.getloadavg()[0]:.1f} at the end")
     return rows
 
 

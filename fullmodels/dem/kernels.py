@@ -182,6 +182,45 @@ def _trilinear(fp, V, x0, x1, x2):
     return True, u0, u1, u2, j00, j01, j02, j10, j11, j12, j20, j21, j22
 
 
+@_jit_inline
+def _trilinear_u(fp, V, x0, x1, x2):
+    """Velocity only of :func:`_trilinear` (same arithmetic), for drivers that need no gradient."""
+    nx, ny, nz = V.shape[0], V.shape[1], V.shape[2]
+    fx = (x0 - fp[0]) / fp[3]
+    fy = (x1 - fp[1]) / fp[4]
+    fz = (x2 - fp[2]) / fp[5]
+    if not (fx >= 0.0 and fx <= nx - 1 and fy >= 0.0 and fy <= ny - 1 and fz >= 0.0
+            and fz <= nz - 1):
+        return False, 0.0, 0.0, 0.0
+    i = min(int(fx), nx - 2)
+    j = min(int(fy), ny - 2)
+    k = min(int(fz), nz - 2)
+    tx = fx - i
+    ty = fy - j
+    tz = fz - k
+    u0 = u1 = u2 = 0.0
+    for a in range(2):
+        wa = tx if a else 1.0 - tx
+        for b in range(2):
+            wb = ty if b else 1.0 - ty
+            for c in range(2):
+                wc = tz if c else 1.0 - tz
+                w = wa * wb * wc
+                u0 += w * V[i + a, j + b, k + c, 0]
+                u1 += w * V[i + a, j + b, k + c, 1]
+                u2 += w * V[i + a, j + b, k + c, 2]
+    return True, u0, u1, u2
+
+
+@_jit_inline
+def field_u(kind, fp, grid, x0, x1, x2):
+    """(ok, u0, u1, u2) of the field, without the gradient where that saves work (grids)."""
+    if kind == 5:
+        return _trilinear_u(fp, grid, x0, x1, x2)
+    r = field_eval(kind, fp, grid, x0, x1, x2)
+    return r[0], r[1], r[2], r[3]
+
+
 @_jit
 def field_eval_many(kind, fp, grid, x):
     n = x.shape[0]
@@ -680,82 +719,73 @@ def _gap(wt, wp, tris, x0, x1, x2, R):
     return wall_gap(wt, wp, tris, x0, x1, x2, R)[0]
 
 
-@_jit   # not inline='always': numba's inliner rejects calls with > 30 arguments (CALL_FUNCTION_EX)
-def _particle_step(i, t, nsolid, x, v, w, d, rho_p, Ep, nup, kind, fp, grid, law, dp, flags, cvm,
-                   g, Om, rho_f, mu, midpoint, wt, wp, wm, tris, clamp, dt, nsub, reach_factor,
-                   spr, incont, Fc, Tc, log, nlog, peakF, exit_id, exit_t, re_max, nsubsteps):
-    """One flow step of particle i from time t; True if it left (field or outlet)."""
-    nw = wt.shape[0]
-    R = 0.5 * d[i]
-    # within reach of a (non-outlet) wall at the start (gap < path bound over the step)?
-    near = False
-    if nsolid > 0:
-        sp = math.sqrt(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2)
-        reach = reach_factor * sp * dt + 1e-3 * R
-        for k in range(nw):
-            if wt[k] != W_OUTLET:
-                if _gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R) < reach:
-                    near = True
-                    break
-    if not near:
-        # one flow step; redone with sub-steps if it ends in contact
-        xs0, xs1, xs2 = x[i, 0], x[i, 1], x[i, 2]
-        vs0, vs1, vs2 = v[i, 0], v[i, 1], v[i, 2]
-        ws0, ws1, ws2 = w[i, 0], w[i, 1], w[i, 2]
-        ok, Re = _flow_step(i, x, v, w, dt, kind, fp, grid, law, dp, flags, cvm, g, Om,
-                            rho_f, mu, d[i], rho_p[i], midpoint)
-        ex = -1
-        if ok:
-            for k in range(nw):
-                gk = _gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)
-                if wt[k] == W_OUTLET:
-                    if gk + R < 0.0 and ex < 0:
-                        ex = k
-                elif gk < 0.0:
-                    near = True
-        if not near:
-            nsubsteps[i] += 1
-            if not ok:
-                exit_id[i] = EXIT_FIELD
-                exit_t[i] = t + dt
-                return True
-            if ex >= 0:
-                exit_id[i] = ex
-                exit_t[i] = t + dt
-                return True
-            if Re > re_max[i]:
-                re_max[i] = Re
-            return False
-        x[i, 0], x[i, 1], x[i, 2] = xs0, xs1, xs2
-        v[i, 0], v[i, 1], v[i, 2] = vs0, vs1, vs2
-        w[i, 0], w[i, 1], w[i, 2] = ws0, ws1, ws2
-    m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
-    cv = cvm if (flags & F_VMASS) else 0.0
-    me = m + cv * rho_f * math.pi * d[i] ** 3 / 6.0
-    I = 0.1 * m * d[i] * d[i]
-    ns = nsub[i]
-    nsubsteps[i] += ns
-    return _substeps(i, ns, dt / ns, t, x, v, w, d, rho_p, Ep, nup, m, me, I, kind, fp, grid, law,
-                     dp, flags, cvm, g, Om, rho_f, mu, midpoint, wt, wp, wm, tris, clamp, spr,
-                     incont, Fc, Tc, log, nlog, peakF, exit_id, exit_t, re_max)
-
-
 @_jit
 def _advance_block(i0, i1, nsolid, x, v, w, d, rho_p, Ep, nup, active, kind, fp, grid, law, dp,
                    flags, cvm, g, Om, rho_f, mu, midpoint, wt, wp, wm, tris, clamp, dt, nsteps,
                    nsub, reach_factor, t0, record_every, rec_x, rec_v, spr, incont, Fc, Tc, log,
                    nlog, peakF, exit_id, exit_t, re_max, nsubsteps):
     """All flow steps of particles i0..i1-1, step by step (serial; blocks run in parallel)."""
+    nw = wt.shape[0]
     cnt = 0
     for step in range(nsteps):
         t = t0 + step * dt
         for i in range(i0, i1):
-            if active[i]:
-                if _particle_step(i, t, nsolid, x, v, w, d, rho_p, Ep, nup, kind, fp, grid, law,
-                                  dp, flags, cvm, g, Om, rho_f, mu, midpoint, wt, wp, wm, tris,
-                                  clamp, dt, nsub, reach_factor, spr, incont, Fc, Tc, log, nlog,
-                                  peakF, exit_id, exit_t, re_max, nsubsteps):
-                    active[i] = False
+            if not active[i]:
+                continue
+            R = 0.5 * d[i]
+            # within reach of a (non-outlet) wall at the start (gap < path bound over the step)?
+            near = False
+            if nsolid > 0:
+                sp = math.sqrt(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2)
+                reach = reach_factor * sp * dt + 1e-3 * R
+                for k in range(nw):
+                    if wt[k] != W_OUTLET:
+                        if _gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R) < reach:
+                            near = True
+                            break
+            if not near:
+                # one flow step; redone with sub-steps if it ends in contact
+                xs0, xs1, xs2 = x[i, 0], x[i, 1], x[i, 2]
+                vs0, vs1, vs2 = v[i, 0], v[i, 1], v[i, 2]
+                ws0, ws1, ws2 = w[i, 0], w[i, 1], w[i, 2]
+                ok, Re = _flow_step(i, x, v, w, dt, kind, fp, grid, law, dp, flags, cvm, g, Om,
+                                    rho_f, mu, d[i], rho_p[i], midpoint)
+                ex = -1
+                if ok:
+                    for k in range(nw):
+                        gk = _gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)
+                        if wt[k] == W_OUTLET:
+                            if gk + R < 0.0 and ex < 0:
+                                ex = k
+                        elif gk < 0.0:
+                            near = True
+                if not near:
+                    nsubsteps[i] += 1
+                    if not ok:
+                        exit_id[i] = EXIT_FIELD
+                        exit_t[i] = t + dt
+                        active[i] = False
+                    elif ex >= 0:
+                        exit_id[i] = ex
+                        exit_t[i] = t + dt
+                        active[i] = False
+                    elif Re > re_max[i]:
+                        re_max[i] = Re
+                    continue
+                x[i, 0], x[i, 1], x[i, 2] = xs0, xs1, xs2
+                v[i, 0], v[i, 1], v[i, 2] = vs0, vs1, vs2
+                w[i, 0], w[i, 1], w[i, 2] = ws0, ws1, ws2
+            # near a wall: nsub velocity-Verlet sub-steps with contacts (rare: not inlined)
+            m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
+            cv = cvm if (flags & F_VMASS) else 0.0
+            me = m + cv * rho_f * math.pi * d[i] ** 3 / 6.0
+            I = 0.1 * m * d[i] * d[i]
+            ns = nsub[i]
+            nsubsteps[i] += ns
+            if _substeps(i, ns, dt / ns, t, x, v, w, d, rho_p, Ep, nup, m, me, I, kind, fp, grid,
+                         law, dp, flags, cvm, g, Om, rho_f, mu, midpoint, wt, wp, wm, tris, clamp,
+                         spr, incont, Fc, Tc, log, nlog, peakF, exit_id, exit_t, re_max):
+                active[i] = False
         cnt += 1
         if cnt == record_every:
             cnt = 0
@@ -838,7 +868,7 @@ def _make_free_kernel(LAW, KIND):
                     if not active[i]:
                         continue
                     x0, x1, x2 = X[0, i], X[1, i], X[2, i]
-                    r = field_eval(KIND, fp, grid, x0, x1, x2)
+                    r = field_u(KIND, fp, grid, x0, x1, x2)
                     nst[j] += 1
                     if not r[0]:
                         exit_id[i] = EXIT_FIELD
