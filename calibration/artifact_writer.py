@@ -65,11 +65,12 @@ def atomic_write_npz(path, arrays):
     return clean
 
 
-def _jsonable(x):
+def to_jsonable(x):
+    """Plain JSON types from nested dicts, lists, numpy scalars and arrays."""
     if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
+        return {str(k): to_jsonable(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
+        return [to_jsonable(v) for v in x]
     if isinstance(x, np.generic):
         return x.item()
     if isinstance(x, np.ndarray):
@@ -114,11 +115,11 @@ def write_artifact(path, *, name, kind, model, model_version, domain, arrays, fi
         "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "npz_sha256": sha256_file(npz_path),
         "arrays": {k: [list(a.shape), str(a.dtype)] for k, a in clean.items()},
-        "params": _jsonable(params or {}),
+        "params": to_jsonable(params or {}),
     }
     for k, v in (extra or {}).items():
         if k in meta:
             raise ValueError(f"extra metadata key {k!r} would override a standard key")
-        meta[k] = _jsonable(v)
+        meta[k] = to_jsonable(v)
     atomic_write_json(json_path, meta)
     return json_path

@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .artifact_writer import atomic_write_json, atomic_write_npz
+from .artifact_writer import atomic_write_json, atomic_write_npz, to_jsonable
 
 CAMPAIGN_FILE = "campaign.json"
 RECORDS_DIR = "records"
@@ -74,19 +74,7 @@ def model_version_of(entry):
 
 
 def _canonical(obj):
-    return json.dumps(_plain(obj), sort_keys=True, separators=(",", ":"), allow_nan=False)
-
-
-def _plain(x):
-    if isinstance(x, dict):
-        return {str(k): _plain(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_plain(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return x.tolist()
-    if isinstance(x, np.generic):
-        return x.item()
-    return x
+    return json.dumps(to_jsonable(obj), sort_keys=True, separators=(",", ":"), allow_nan=False)
 
 
 def point_key(params, model, model_version, resolution=None):
@@ -108,7 +96,7 @@ class Campaign:
     resolution: object = None
 
     def __post_init__(self):
-        object.__setattr__(self, "points", tuple(_plain(dict(p)) for p in self.points))
+        object.__setattr__(self, "points", tuple(to_jsonable(dict(p)) for p in self.points))
         if self.model_version is None:
             object.__setattr__(self, "model_version", model_version_of(self.model))
 
@@ -169,7 +157,7 @@ def _split_outputs(outputs):
                 raise TypeError(f"output {k!r} is an object array; return numeric arrays")
             arrays[k] = v
         else:
-            v = _plain(v)
+            v = to_jsonable(v)
             _canonical(v)  # raises on NaN/inf or non-JSON values
             scalars[k] = v
     return scalars, arrays
@@ -180,7 +168,7 @@ def write_record(records_dir, key, params, outputs, campaign, elapsed, worker):
     scalars, arrays = _split_outputs(outputs)
     rec = {"key": key, "params": params, "outputs": scalars,
            "model": campaign.model, "model_version": campaign.model_version,
-           "resolution": _plain(campaign.resolution), "elapsed_s": float(elapsed),
+           "resolution": to_jsonable(campaign.resolution), "elapsed_s": float(elapsed),
            "worker": worker, "finished": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
            "arrays": {}, "npz_sha256": None}
     if arrays:
@@ -278,7 +266,7 @@ def _prepare(campaign, out, resume):
     keys = campaign.keys()
     manifest = {"name": campaign.name, "model": campaign.model,
                 "model_version": campaign.model_version,
-                "resolution": _plain(campaign.resolution), "n_points": len(keys), "keys": keys,
+                "resolution": to_jsonable(campaign.resolution), "n_points": len(keys), "keys": keys,
                 "points": list(campaign.points)}
     if manifest_path.exists():
         try:

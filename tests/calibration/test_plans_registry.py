@@ -83,7 +83,10 @@ def test_physical_campaign_registers_through_its_adaptor(tmp_path, monkeypatch):
     saved = registry._REGISTRY.get("migration")
     try:
         spec = campaign_migration.register_migration()
-        assert registry.get("migration") is spec and spec.model_version.startswith("src-")
+        assert registry.get("migration") is spec
+        declared = getattr(fm, "MODEL_VERSION", None)  # else the version is a source hash
+        assert (spec.model_version == declared if declared else
+                spec.model_version.startswith("src-"))
         result, path = registry.calibrate("migration", "quick", tmp_path, workers=0)
         assert result.complete and len(result.ran) == 2 * 3 * (8 + 5)
         assert set(seen) == {"coarse"}
