@@ -290,7 +290,9 @@ def focusing_length(beta, ca, start=0.9, end=0.01, fractions=None, resolution=No
     with the trapezoidal rule in ln r on g = r/|v_r| (and u g), which is smooth and tends to a
     constant at the axis where v_r ∝ r; below the smallest sampled fraction g and u are held at
     their last values (linear regime). L_focus_over_H = x(end·r_avail) − x(start·r_avail).
-    ``L_focus_error`` is the difference to the same quadrature on every other sample point.
+    ``L_focus_error`` is the difference to the same quadrature on every other sample point (the
+    quadrature error); ``L_focus_point_error`` propagates the points' ``v_error`` (each v_r made
+    faster by its error in turn, root-sum-square of the changes in L).
     """
     beta, ca = check_inputs(beta, ca)
     if not (0.0 < end < start < 1.0):
@@ -317,7 +319,7 @@ def focusing_length(beta, ca, start=0.9, end=0.01, fractions=None, resolution=No
         out["wall_time_s"] = time.perf_counter() - t0
         return out
 
-    def integrate(idx):
+    def integrate(idx, vr=vr):
         r_, g_, ug_ = rr[idx], rr[idx] / -vr[idx], u[idx] * rr[idx] / -vr[idx]
         ln = np.log(r_)
         r_end = end * math.sqrt(2.0) * d
@@ -334,9 +336,18 @@ def focusing_length(beta, ca, start=0.9, end=0.01, fractions=None, resolution=No
     if sub[-1] != len(fr) - 1:
         sub = np.append(sub, len(fr) - 1)
     _, _, x_sub = integrate(sub)
+    # propagated error of the sample points: L with v_r,i made faster by its v_error_i, one at a time
+    # (v_error bounds the radial component's error); RSS of the changes (uncorrelated errors)
+    dL = []
+    for i, p in enumerate(pts):
+        v2 = vr.copy()
+        v2[i] -= p["v_error"]
+        dL.append(integrate(np.arange(len(fr)), vr=v2)[2][-1] - x_path[-1])   # v2 < 0: vr < 0 here
+    dL = np.abs(np.array(dL))
     out.update(t=t_path.tolist(), x=x_path.tolist(), y=(r_path / math.sqrt(2.0)).tolist(),
                z=(r_path / math.sqrt(2.0)).tolist(), L_focus_over_H=float(x_path[-1]),
                L_focus_error=float(abs(x_path[-1] - x_sub[-1])),
+               L_focus_point_error=float(np.sqrt(np.sum(dL**2))),
                L_focus_law=0.29 / (beta**3 * ca))
     out["wall_time_s"] = time.perf_counter() - t0
     return out
