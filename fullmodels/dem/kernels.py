@@ -712,11 +712,14 @@ BLOCK = 64   # particles advanced together step by step: independent work hides 
 
 
 @_jit_inline
-def _gap(wt, wp, tris, x0, x1, x2, R):
-    """Gap only (as :func:`wall_gap`), planes and outlets inline: the per-step reach tests."""
-    if wt == W_PLANE or wt == W_OUTLET:
-        return (x0 - wp[0]) * wp[3] + (x1 - wp[1]) * wp[4] + (x2 - wp[2]) * wp[5] - R
-    return wall_gap(wt, wp, tris, x0, x1, x2, R)[0]
+def _gap(wt, wp, k, tris, x0, x1, x2, R):
+    """Gap of wall k only (as :func:`wall_gap`), planes and outlets inline and read in place
+    (no row view): the per-step reach tests."""
+    t = wt[k]
+    if t == W_PLANE or t == W_OUTLET:
+        return ((x0 - wp[k, 0]) * wp[k, 3] + (x1 - wp[k, 1]) * wp[k, 4]
+                + (x2 - wp[k, 2]) * wp[k, 5] - R)
+    return wall_gap(t, wp[k], tris, x0, x1, x2, R)[0]
 
 
 @_jit
@@ -736,11 +739,12 @@ def _advance_block(i0, i1, nsolid, x, v, w, d, rho_p, Ep, nup, active, kind, fp,
             # within reach of a (non-outlet) wall at the start (gap < path bound over the step)?
             near = False
             if nsolid > 0:
+                x0, x1, x2 = x[i, 0], x[i, 1], x[i, 2]
                 sp = math.sqrt(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2)
                 reach = reach_factor * sp * dt + 1e-3 * R
                 for k in range(nw):
                     if wt[k] != W_OUTLET:
-                        if _gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R) < reach:
+                        if _gap(wt, wp, k, tris, x0, x1, x2, R) < reach:
                             near = True
                             break
             if not near:
@@ -752,8 +756,9 @@ def _advance_block(i0, i1, nsolid, x, v, w, d, rho_p, Ep, nup, active, kind, fp,
                                     rho_f, mu, d[i], rho_p[i], midpoint)
                 ex = -1
                 if ok:
+                    x0, x1, x2 = x[i, 0], x[i, 1], x[i, 2]
                     for k in range(nw):
-                        gk = _gap(wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R)
+                        gk = _gap(wt, wp, k, tris, x0, x1, x2, R)
                         if wt[k] == W_OUTLET:
                             if gk + R < 0.0 and ex < 0:
                                 ex = k
