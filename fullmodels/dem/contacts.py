@@ -177,6 +177,14 @@ def _unit(v, what):
     return v / n
 
 
+def _check_contact_coefficients(c):
+    """Restitution in (0, 1] (via its damping ratio) and non-negative friction coefficients."""
+    beta_from_restitution(c.restitution)
+    if c.friction < 0 or c.rolling_friction < 0:
+        raise ValueError(f"friction coefficients must be >= 0, got {c.friction}, "
+                         f"{c.rolling_friction}")
+
+
 @dataclass(frozen=True)
 class WallContact:
     """Contact properties of a wall against the particles: wall material and pair coefficients."""
@@ -187,10 +195,7 @@ class WallContact:
     rolling_friction: float = 0.01
 
     def __post_init__(self):
-        beta_from_restitution(self.restitution)
-        if self.friction < 0 or self.rolling_friction < 0:
-            raise ValueError(f"friction coefficients must be >= 0, got {self.friction}, "
-                             f"{self.rolling_friction}")
+        _check_contact_coefficients(self)
 
 
 @dataclass(frozen=True)
@@ -203,10 +208,7 @@ class ParticleContact:
     rolling_friction: float = 0.01
 
     def __post_init__(self):
-        beta_from_restitution(self.restitution)
-        if self.friction < 0 or self.rolling_friction < 0:
-            raise ValueError(f"friction coefficients must be >= 0, got {self.friction}, "
-                             f"{self.rolling_friction}")
+        _check_contact_coefficients(self)
 
 
 @dataclass(frozen=True)
