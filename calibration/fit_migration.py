@@ -7,9 +7,11 @@ constructor, ``fit`` returns ``self``, learned state ends in ``_``) for the form
     v_y = β^p Ca_e^q Σ c_m T_i(s) T_j(t) T_k(u) T_l(w),  i odd, j even, k + l <= degree_params,
     v_z(y, z) = v_y(z, y),
 
-linear least squares (small ridge ``alpha``) in c for given (p, q); p, q fixed by the caller or
-estimated (a log-linear first guess refined by Nelder-Mead on the relative residual). Each data
-point gives two rows: (y, z, v_y) and, by the diagonal symmetry, (z, y, v_z). K-fold
+weighted linear least squares (relative errors with a floor, see ``MigrationSurfaceFit._rows``;
+small ridge ``alpha``) in c for given (p, q); p, q fixed by the caller or estimated (a weighted
+log-linear regression, refined by Nelder-Mead only for a parameter without polynomial
+correction). Each data point gives two rows: (y, z, v_y) and, by the diagonal symmetry,
+(z, y, v_z). K-fold
 cross-validation over samples records the held-out errors, normalised by β^p Ca_e^q so every
 parameter point counts alike:
 
@@ -28,6 +30,11 @@ import numpy as np
 
 from rom._numerics import cheb_vander, to_unit
 from rom.migration import KIND, SurfaceModel, available_distance, focusing_quadrature
+
+
+# lowest row scale, as a fraction of the parameter point's typical |v|/|s| at that |s|: keeps
+# rows where v_y crosses zero (off the diagonal, near a wall) from getting unbounded weight
+RELATIVE_FLOOR = 0.1
 
 
 def _surface_terms(degree_s, degree_t, deg_b, deg_c, degree_params):
@@ -126,23 +133,53 @@ class MigrationSurfaceFit:
         return y, z, beta, ca, v_y, v_z
 
     def _rows(self, y, z, beta, ca, v_y, v_z):
+        """Least-squares rows (s, t, β, Ca_e, v, σ): one per sample, two with v_z (the second
+        is v_y at the mirrored point (z, y)). σ, the row's scale (relative weights), is
+
+            σ = max(|v|, 0.1 |s| k_g),   k_g = RMS of |v|/|s| over the rows of its (β, Ca_e)
+                                          with |s| >= 0.2 (``RELATIVE_FLOOR`` = 0.1),
+
+        i.e. relative least squares with a floor, so every parameter point counts alike and the near-axis slope v_y/s (which sets most of
+        L_focus, the integral of 1/|v_y|) is fitted to the same relative accuracy as the wall
+        region; unweighted, the near-wall rows (|v| 100-1000x larger) decide the fit and the
+        surface can push particles away from the axis. The full model's ``v_error`` is not
+        used: it is pessimistic (it includes the odd part in ±Q, which the mean removes) -- on
+        the quick plan it exceeds |v| at all three near-axis diagonal points of β = 0.1,
+        Ca_e = 1e-3, yet v/Ca_e there agrees with Ca_e = 1e-2 to 8-30 %."""
         d = available_distance(beta)
         s, t = y / d, z / d
-        if v_z is None:
-            return s, t, beta, ca, v_y
-        return (np.concatenate([s, t]), np.concatenate([t, s]), np.concatenate([beta, beta]),
-                np.concatenate([ca, ca]), np.concatenate([v_y, v_z]))
+        if v_z is not None:
+            s, t = np.concatenate([s, t]), np.concatenate([t, s])
+            beta, ca = np.concatenate([beta, beta]), np.concatenate([ca, ca])
+            v = np.concatenate([v_y, v_z])
+        else:
+            v = v_y
+        a_s = np.maximum(np.abs(s), 1e-3)
+        _, gid = np.unique(np.column_stack([beta, ca]), axis=0, return_inverse=True)
+        gid = gid.ravel()
+        slope = np.abs(v) / a_s
+        k = np.empty(gid.max() + 1)
+        for g in range(k.size):
+            sel = gid == g
+            far = sel & (np.abs(s) >= 0.2)
+            k[g] = np.sqrt(np.mean(slope[far if far.any() else sel] ** 2))
+        # a parameter point with only zero velocities would get infinite weight
+        k = np.maximum(k, 1e-9 * k.max()) if k.max() > 0 else np.ones_like(k)
+        sigma = np.maximum(np.abs(v), RELATIVE_FLOOR * a_s * k[gid])
+        return s, t, beta, ca, v, sigma
 
     def _solve(self, terms, rows, p, q):
-        s, t, b, c, v = rows
+        s, t, b, c, v, sigma = rows
         X = _design(terms, s, t, to_unit(np.log(b), *self.lb_), to_unit(np.log(c), *self.lc_))
         scale = b ** p * c ** q
-        return _ridge(X, v / scale, self.alpha), X, scale
+        w = scale / sigma  # weighted rows of  v / scale = X c
+        coef = _ridge(X * w[:, None], v / sigma, self.alpha)
+        return coef, X, scale
 
     def _objective(self, terms, rows, p, q):
         coef, X, scale = self._solve(terms, rows, p, q)
-        g = rows[4] / scale
-        return float(np.linalg.norm(X @ coef - g) / max(np.linalg.norm(g), 1e-300))
+        r = (X @ coef * scale - rows[4]) / rows[5]
+        return float(np.linalg.norm(r) / max(np.linalg.norm(rows[4] / rows[5]), 1e-300))
 
     def fit(self, y, z, beta, ca, v_y, v_z=None):
         """Fit to samples at centres (y, z) (units of H) and parameters (β, Ca_e)."""
@@ -158,7 +195,7 @@ class MigrationSurfaceFit:
         if len(rows[0]) < len(terms):
             raise ValueError(f"{len(rows[0])} data rows for {len(terms)} basis functions: lower "
                              f"the degrees or add points")
-        p, q = self._exponents(terms, rows, var_b, var_c)
+        p, q = self._exponents(terms, rows, (var_b, deg_b), (var_c, deg_c))
         coef, X, scale = self._solve(terms, rows, p, q)
         self.terms_, self.coef_ = terms, coef
         self.beta_exponent_, self.ca_exponent_ = p, q
@@ -167,24 +204,33 @@ class MigrationSurfaceFit:
         self.position_max_ = float(np.max(np.maximum(np.abs(y), np.abs(z)) / d))
         self.beta_range_ = (float(beta.min()), float(beta.max()))
         self.ca_range_ = (float(ca.min()), float(ca.max()))
-        g = rows[4] / scale
-        self.train_nrmse_ = float(np.linalg.norm(X @ coef - g) / np.linalg.norm(g))
+        self.train_nrmse_ = self._objective(terms, rows, p, q)
         self.cv_errors_ = self._cross_validate(terms, (y, z, beta, ca, v_y, v_z), p, q)
         return self
 
-    def _exponents(self, terms, rows, var_b, var_c):
-        p = self.beta_exponent if self.beta_exponent is not None else None
-        q = self.ca_exponent if self.ca_exponent is not None else None
+    def _exponents(self, terms, rows, b_info, c_info):
+        """p, q: the caller's, else a weighted log-linear regression of ln|v| on ln β, ln Ca_e,
+        ln|s|, t². The guess is refined (Nelder-Mead on the weighted residual) only for an
+        exponent whose parameter has no polynomial correction (degree 0): with one, the
+        polynomial in ln β (ln Ca_e) already carries that dependence and the exponent is
+        nearly unidentifiable -- a free search drifts to absurd values that spoil the
+        conditioning without improving the fit."""
+        (var_b, deg_b), (var_c, deg_c) = b_info, c_info
+        p = self.beta_exponent
+        q = self.ca_exponent
         if p is not None and q is not None:
             return float(p), float(q)
-        s, t, b, c, v = rows
-        keep = (np.abs(v) > 0) & (np.abs(s) > 1e-6)
+        s, t, b, c, v, sigma = rows
+        keep = (np.abs(v) > sigma) & (np.abs(s) > 1e-6)
+        if keep.sum() < 5:
+            keep = (np.abs(v) > 0) & (np.abs(s) > 1e-6)
+        wt = (np.abs(v[keep]) / sigma[keep])  # d ln|v| has standard deviation ~ sigma/|v|
         A = np.column_stack([np.ones(keep.sum()), np.log(b[keep]), np.log(c[keep]),
                              np.log(np.abs(s[keep])), t[keep] ** 2])
-        guess, *_ = np.linalg.lstsq(A, np.log(np.abs(v[keep])), rcond=None)
+        guess, *_ = np.linalg.lstsq(A * wt[:, None], np.log(np.abs(v[keep])) * wt, rcond=None)
         p0 = float(guess[1]) if (p is None and var_b) else float(p or 0.0)
         q0 = float(guess[2]) if (q is None and var_c) else float(q or 0.0)
-        free = [p is None and var_b, q is None and var_c]
+        free = [p is None and var_b and deg_b == 0, q is None and var_c and deg_c == 0]
         if not any(free):
             return p0, q0
         from scipy.optimize import minimize
@@ -241,9 +287,18 @@ class MigrationSurfaceFit:
             pts = groups[np.unique(gid[te])] if grouped else groups
             L_f, _ = focusing_quadrature(m.v_y, pts[:, 0], pts[:, 1])
             L_a, _ = focusing_quadrature(full.v_y, pts[:, 0], pts[:, 1])
-            with np.errstate(invalid="ignore", divide="ignore"):
-                rel = np.where(np.isfinite(L_f) & np.isfinite(L_a), L_f / L_a - 1.0, np.inf)
-            L_rel.append(rel)
+            if not np.all(np.isfinite(L_a)):
+                bad = np.flatnonzero(~np.isfinite(L_a))[0]
+                raise ValueError(f"the fitted surface does not bring a particle to the centre at "
+                                 f"beta = {pts[bad, 0]:.4g}, ca = {pts[bad, 1]:.4g} (a data "
+                                 f"point): lower the degrees or add points near the axis")
+            if not np.all(np.isfinite(L_f)):
+                bad = np.flatnonzero(~np.isfinite(L_f))[0]
+                raise ValueError(f"a cross-validation fold fit does not bring a particle to the "
+                                 f"centre at beta = {pts[bad, 0]:.4g}, ca = {pts[bad, 1]:.4g}: "
+                                 f"the surface is not determined by the data there; lower the "
+                                 f"degrees or add points")
+            L_rel.append(L_f / L_a - 1.0)
         if not pointwise or den == 0:
             raise ValueError("too few samples to cross-validate; add points or lower degrees")
         rms_ref = np.sqrt(den / n)
@@ -255,8 +310,7 @@ class MigrationSurfaceFit:
         out["surface_cv_rel_max"] = float(np.max(pointwise))
         out["surface_cv_rel_p95"] = float(np.percentile(pointwise, 95))
         L_rel = np.concatenate(L_rel)
-        out["L_focus_cv_rel"] = float(np.sqrt(np.mean(L_rel ** 2))) \
-            if np.all(np.isfinite(L_rel)) else float("inf")
+        out["L_focus_cv_rel"] = float(np.sqrt(np.mean(L_rel ** 2)))
         out["L_focus_cv_rel_max"] = float(np.max(np.abs(L_rel)))
         return out
 

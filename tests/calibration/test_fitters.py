@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from calibration.fit_migration import FocusTableFit, MigrationSurfaceFit
+from calibration.fit_migration import FocusTableFit, MigrationSurfaceFit, migration_plan
 from calibration.fit_power_law import PowerLawFit
 from calibration.fit_pump import PumpCorrelationFit
 from calibration.toy_models import analytic_pump_curves
@@ -44,13 +44,42 @@ def test_recovers_power_law_exponents_and_surface():
     assert np.max(np.abs(pz - ez)) < 1e-4 * scale
 
 
+def _plan_samples(field=_pure_power_field, n_positions=16):
+    """Campaign-shaped data: a (β, Ca_e) grid times Sobol' positions plus diagonal points."""
+    pts = migration_plan([0.1, 0.15, 0.2, 0.3], [1e-3, 3e-3, 1e-2, 3e-2, 1e-1], n_positions)
+    y, z, b, c = (np.array([p[k] for p in pts]) for k in ("y", "z", "beta", "ca"))
+    return y, z, b, c, field(y, z, b, c), field(z, y, b, c)
+
+
 def test_fixed_exponents_are_kept():
-    y, z, b, c, vy, vz = _samples(200)
+    y, z, b, c, vy, vz = _plan_samples()
     f = MigrationSurfaceFit(beta_exponent=2.0, ca_exponent=1.0).fit(y, z, b, c, vy, vz)
     assert (f.beta_exponent_, f.ca_exponent_) == (2.0, 1.0)
     # the polynomial in ln(beta) absorbs the missing beta^1 only approximately
     exact = MigrationSurfaceFit(beta_exponent=3.0, ca_exponent=1.0).fit(y, z, b, c, vy, vz)
     assert exact.cv_errors_["surface_cv_nrmse"] < 1e-3 < f.cv_errors_["surface_cv_nrmse"] < 0.2
+
+
+def _wall_steep_field(y, z, beta, ca):
+    """Near-wall growth a degree-5 polynomial cannot follow: v_y = -β³ Ca_e (s + 30 s⁹)(1 + t²).
+    Unweighted least squares spends the fit on the wall rows (|v| up to 30x the near-axis
+    slope) and gets the near-axis slope, hence L_focus, wrong."""
+    d = available_distance(beta)
+    s, t = y / d, z / d
+    return -beta ** 3 * ca * (s + 30 * s ** 9) * (1 + t ** 2)
+
+
+def test_near_axis_slope_survives_a_steep_wall_region():
+    y, z, b, c, vy, vz = _plan_samples(_wall_steep_field)
+    f = MigrationSurfaceFit(degree_s=5, degree_t=4).fit(y, z, b, c, vy, vz)
+    beta, ca = np.array([0.1, 0.2, 0.3]), np.array([1e-3, 1e-2, 0.1])
+    r = 0.02 * available_distance(beta)
+    slope_fit = f.predict(r, r, beta, ca)[0] / r
+    slope_true = _wall_steep_field(r, r, beta, ca) / r
+    assert np.max(np.abs(slope_fit / slope_true - 1)) < 0.1
+    L_fit, _ = focusing_quadrature(f.model_().v_y, beta, ca)
+    L_true, _ = focusing_quadrature(_wall_steep_field, beta, ca)
+    assert np.max(np.abs(L_fit / L_true - 1)) < 0.1
 
 
 def test_v_y_only_data():
