@@ -35,6 +35,10 @@ class CampaignNotAvailable(RuntimeError):
     """A planned campaign whose full-model entry point does not exist yet (exit 1)."""
 
 
+class FitError(RuntimeError):
+    """The campaign's records could not be fitted (they are kept; exit 1, not a usage error)."""
+
+
 @dataclass(frozen=True)
 class PlanChoice:
     """``points()`` -> list of param dicts; ``resolution`` is passed to the model."""
@@ -149,7 +153,11 @@ def calibrate(name, plan, out, workers=1, scheduler=None, dask_local=None, resum
     records = load_records(out, keys=set(result.keys))
     fitter = import_entry_point(spec.fitter)
     hyper = {**spec.fit_hyper, **(spec.plans[plan].fit_hyper or {})}
-    path = fitter(records, Path(out), spec, **hyper)
+    try:
+        path = fitter(records, Path(out), spec, **hyper)
+    except ValueError as exc:
+        raise FitError(f"the fit of {len(records)} records of {spec.name!r} failed: {exc}") \
+            from exc
     return result, Path(path)
 
 

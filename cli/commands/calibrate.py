@@ -61,9 +61,12 @@ def run(args):
         fail(1, exc, args.json)
     except ValueError as exc:
         raise UsageError(f"NAME: {exc}") from None
-    result, path = registry.calibrate(args.name, args.plan, args.out, workers=workers,
-                                      scheduler=args.scheduler, dask_local=dask_local,
-                                      resume=args.resume)
+    try:
+        result, path = registry.calibrate(args.name, args.plan, args.out, workers=workers,
+                                          scheduler=args.scheduler, dask_local=dask_local,
+                                          resume=args.resume)
+    except registry.FitError as exc:
+        fail(1, f"{exc} (the records are kept in {args.out}; refit with --resume)", args.json)
     summary = {"name": args.name, "plan": args.plan, "out": str(args.out),
                "points": len(set(result.keys)), "ran": len(result.ran),
                "skipped": len(result.skipped), "failed": len(result.failures),

@@ -204,6 +204,32 @@ def test_calibrate_planned_and_unknown(empty_dir):
     assert p.returncode == 1 and "no shipped artifact 'toy-pump' yet" in p.stderr
 
 
+def _refuse_to_fit(records, out, spec, **hyper):
+    raise ValueError("the fitted surface does not bring a particle to the centre")
+
+
+def test_calibrate_fit_failure_exits_1_and_keeps_records(tmp_path):
+    """A fit that fails is not a usage error: exit 1, one line, records kept for --resume."""
+    from calibration import registry
+
+    toy = registry.get("toy-pump")
+    registry.register(registry.CampaignSpec(
+        name="toy-unfittable", model=toy.model, domain=toy.domain, plans=toy.plans,
+        fitter=f"{__name__}:_refuse_to_fit", surrogate=toy.surrogate,
+        holdout=toy.holdout, compare=toy.compare, artifact_name="toy-unfittable",
+        description="TEST ONLY: a fitter that refuses"), replace=True)
+    out = tmp_path / "camp"
+    buf, ebuf = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(ebuf), \
+            pytest.raises(SystemExit) as exc:
+        main(["calibrate", "toy-unfittable", "--out", str(out), "--workers", "0", "--json"])
+    assert exc.value.code == 1 and "Traceback" not in ebuf.getvalue()
+    assert len(ebuf.getvalue().strip().splitlines()) == 1
+    err = json.loads(buf.getvalue())
+    assert "fit of 12 records" in err["error"] and "--resume" in err["error"]
+    assert len(list((out / "records").glob("*.json"))) == 12
+
+
 @pytest.mark.parametrize("cmd", ["focus", "migration-velocity", "pump", "calibrate", "validate"])
 def test_help_has_worked_example(cmd):
     p = run([cmd, "--help"])
