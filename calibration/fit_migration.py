@@ -29,7 +29,8 @@ nodes; its max relative error against the quadrature at random check points is r
 import numpy as np
 
 from rom._numerics import cheb_vander, to_unit
-from rom.migration import KIND, SurfaceModel, available_distance, focusing_quadrature
+from rom.migration import (KIND, START_FRACTION, SurfaceModel, available_distance,
+                           focusing_quadrature)
 
 
 # lowest row scale, as a fraction of the parameter point's typical |v|/|s| at that |s|: keeps
@@ -263,7 +264,7 @@ class MigrationSurfaceFit:
             fold = rng.permutation(n) % k
         num = den = 0.0
         worst = 0.0
-        pointwise, L_rel = [], []
+        pointwise, on_path, L_rel = [], [], []
         full = self.model_()
         for f in range(k):
             tr, te = fold != f, fold == f
@@ -282,6 +283,10 @@ class MigrationSurfaceFit:
             worst = max(worst, float(np.max(np.sqrt(err2) / sc)))
             nz = ref2 > 0
             pointwise.append(np.sqrt(err2[nz] / ref2[nz]))
+            # samples on the focusing path (the diagonal, r <= START_FRACTION d)
+            dd = available_distance(beta[te])
+            on = nz & (np.abs(y[te] - z[te]) <= 1e-9 * dd) & (y[te] <= START_FRACTION * dd)
+            on_path.append(np.sqrt(err2[on] / ref2[on]))
             # L_focus of the fold model vs the full model, at the parameter points it did not see
             # (grouped) or at every parameter point (sample folds)
             pts = groups[np.unique(gid[te])] if grouped else groups
@@ -309,6 +314,10 @@ class MigrationSurfaceFit:
         out["surface_cv_rel_median"] = float(np.median(pointwise))
         out["surface_cv_rel_max"] = float(np.max(pointwise))
         out["surface_cv_rel_p95"] = float(np.percentile(pointwise, 95))
+        on_path = np.concatenate(on_path)
+        if on_path.size:
+            out["surface_cv_rel_p95_path"] = float(np.percentile(on_path, 95))
+            out["n_cv_path_samples"] = float(on_path.size)
         L_rel = np.concatenate(L_rel)
         out["L_focus_cv_rel"] = float(np.sqrt(np.mean(L_rel ** 2)))
         out["L_focus_cv_rel_max"] = float(np.max(np.abs(L_rel)))
@@ -423,14 +432,18 @@ def write_migration_artifact(path, surface, table, *, name="migration", model, m
     fit_errors = dict(surface.cv_errors_)
     fit_errors["surface_train_nrmse"] = surface.train_nrmse_
     fit_errors["focus_table_max_rel"] = table.max_rel_error_
-    # L ~ integral of 1/|v|: its relative error is of the order of the local relative error of v.
-    # Estimate: the larger of the held-out 95th-percentile local error and the largest change of
-    # L between fold fits and the full fit (at parameters the fold did not see), plus the table's own error. An estimate, not a bound (docs/surrogates.md).
-    fit_errors["L_focus_rel"] = max(fit_errors["L_focus_cv_rel_max"],
-                                    fit_errors["surface_cv_rel_p95"]) + table.max_rel_error_
+    # L ~ integral of 1/|v| along the diagonal path: its relative error is of the order of the
+    # local relative error of v there. Estimate: the larger of the held-out 95th-percentile local
+    # error on the path (everywhere when no sample lies on it) and the largest change of L
+    # between fold fits and the full fit (at parameters the fold did not see), plus the table's
+    # own error. An estimate, not a bound (docs/surrogates.md).
+    local = fit_errors.get("surface_cv_rel_p95_path", fit_errors["surface_cv_rel_p95"])
+    fit_errors["L_focus_rel"] = max(fit_errors["L_focus_cv_rel_max"], local) \
+        + table.max_rel_error_
     fit_errors["n_samples"] = float(surface.n_samples_)
     params = {**surface.artifact_params(), **table.artifact_params()}
-    params["power_law"] = focus_power_laws(table, surface.beta_range_, surface.ca_range_)
+    params["power_law"] = focus_power_laws(table, surface.beta_range_, surface.ca_range_,
+                                           v_y=surface.model_().v_y)
     domain = {"beta": {"lo": surface.beta_range_[0], "hi": surface.beta_range_[1], "log": True},
               "ca": {"lo": surface.ca_range_[0], "hi": surface.ca_range_[1], "log": True},
               "position": {"lo": 0.0, "hi": surface.position_max_,
@@ -441,10 +454,18 @@ def write_migration_artifact(path, surface, table, *, name="migration", model, m
         campaign_hash=campaign_hash, params=params, extra=extra)
 
 
-def focus_power_laws(table, beta_range, ca_range, n=5):
-    """Power laws L = C/(β^p Ca_e^q) fitted to the surface's L_focus on an n x n log grid of the
-    domain: free (C, p, q) and the seed's form p = 3, q = 1 (C only, seed 003 eq. 15). The
-    intervals measure how far L departs from a power law over the domain (the L values are
+def focus_power_laws(table, beta_range, ca_range, n=5, v_y=None):
+    """Laws fitted to the surface's L_focus on an n x n log grid of the domain:
+
+    - ``free``: L = C/(β^p Ca_e^q), C, p, q fitted;
+    - ``seed_form_p3_q1``: p = 3, q = 1, C only (seed 003 eq. 15, C = 0.29 there);
+    - ``curved``: ln L with the extra terms ln²β, ln²Ca_e, ln β ln Ca_e (a better form if the
+      data call for one: ``preferred`` names the form with the smaller leave-one-out error,
+      ``curved`` only when it at least halves that of ``free``);
+    - ``near_axis_slope`` (with ``v_y``): the near-axis migration rate k = -v_y(r, r)/r at
+      r = 0.02 d fitted as k = β^p Ca_e^q / C, to check whether it scales with β² or β³.
+
+    The intervals measure how far the values depart from each form over the domain (they are
     deterministic functions of the surface), not data noise."""
     from .fit_power_law import PowerLawFit
 
@@ -455,13 +476,30 @@ def focus_power_laws(table, beta_range, ca_range, n=5):
     B, Cc = (a.ravel() for a in np.meshgrid(b, c))
     L, _ = table.predict(B, Cc)
     out = {"grid": f"{n} x {n} log-spaced over the domain"}
-    free = PowerLawFit(fixed_p=None if beta_range[1] > beta_range[0] else 3.0,
-                       fixed_q=None if ca_range[1] > ca_range[0] else 1.0)
-    for key, est in (("free", free), ("seed_form_p3_q1", PowerLawFit(fixed_p=3, fixed_q=1))):
+    var_b, var_c = beta_range[1] > beta_range[0], ca_range[1] > ca_range[0]
+    fixed = dict(fixed_p=None if var_b else 3.0, fixed_q=None if var_c else 1.0)
+    extra = tuple(t for t, ok in (("lnb2", var_b), ("lnc2", var_c), ("lnb_lnc", var_b and var_c))
+                  if ok)
+    forms = [("free", PowerLawFit(**fixed), L), ("seed_form_p3_q1",
+                                                 PowerLawFit(fixed_p=3, fixed_q=1), L)]
+    if extra:
+        forms.append(("curved", PowerLawFit(**fixed, extra_terms=extra), L))
+    if v_y is not None:
+        r = 0.02 * available_distance(B)
+        k = -v_y(r, r, B, Cc) / r
+        if np.all(k > 0):
+            forms.append(("near_axis_slope", PowerLawFit(**fixed), 1.0 / k))
+        else:
+            out["near_axis_slope"] = {"error": "v_y(r, r) >= 0 near the axis somewhere"}
+    for key, est, values in forms:
         try:
-            out[key] = est.fit(B, Cc, L).summary()
+            out[key] = est.fit(B, Cc, values).summary()
         except ValueError as exc:
             out[key] = {"error": str(exc)}
+    if "loo_rel_rms" in out.get("free", {}):
+        better = "loo_rel_rms" in out.get("curved", {}) and \
+            out["curved"]["loo_rel_rms"] <= 0.5 * out["free"]["loo_rel_rms"]
+        out["preferred"] = "curved" if better else "free"
     return out
 
 
