@@ -22,10 +22,14 @@ from .registry import CampaignSpec, PlanChoice, register
 
 FULL_MODEL = "fullmodels.migration"
 DEPENDS = ("fullmodels.migration", "fullmodels.fem")
-RESOLUTIONS = {"quick": "coarse", "default": "medium"}
+# Both plans run the coarse particle (305 nodes): refining to 598 nodes changes v by 1.4 %
+# (docs/migration.md, convergence table), far below the surface's fit error (CV, ~10 %), at
+# 2-5x the cost per point (medium measured 48 s vs 23 s per point, 2 workers). The default plan
+# takes the quick plan's positions as its first 8 (Sobol' prefix), so its records are reused.
+RESOLUTIONS = {"quick": "coarse", "default": "coarse"}
 DOMAIN = Domain.of(Dimension("beta", 0.1, 0.3, log=True), Dimension("ca", 1e-3, 0.1, log=True))
 QUICK = ([0.1, 0.3], [1e-3, 1e-2, 1e-1], 8)                 # the seed's six (beta, Ca_e) points
-DEFAULT = ([0.1, 0.15, 0.2, 0.3], [1e-3, 3e-3, 1e-2, 3e-2, 1e-1], 12)
+DEFAULT = ([0.1, 0.15, 0.2, 0.3], [1e-3, 3e-3, 1e-2, 3e-2, 1e-1], 16)
 
 
 def source_version(packages):
@@ -77,7 +81,7 @@ def register_migration():
                                    fit_hyper={"surface": {"degree_s": 5, "degree_t": 4}}),
                "default": PlanChoice(lambda: migration_plan(*DEFAULT[:2], DEFAULT[2], seed=0),
                                      RESOLUTIONS["default"],
-                                     "4 beta x 5 Ca_e x (12 + 5 diagonal)")},
+                                     "4 beta x 5 Ca_e x (16 + 5 diagonal)")},
         fitter="calibration.fit_migration:fit_campaign",
         surrogate="calibration.fit_migration:surrogate",
         holdout=lambda n, seed: holdout_points(DOMAIN, n, seed),
