@@ -25,6 +25,7 @@ import numba
 import numpy as np
 
 from . import drag as _drag
+from . import fastmath as _fm
 
 # force flags (bit set), keep in sync with forces.FORCES
 F_PRESSURE, F_VMASS, F_SAFFMAN, F_MAGNUS, F_TORQUE, F_GRAVITY, F_BUOYANCY = (1, 2, 4, 8, 16, 32, 64)
@@ -243,10 +244,30 @@ def field_eval_many(kind, fp, grid, x):
 # flow forces -> (ok, a0, a1, a2, B, aw0, aw1, aw2, Bw, Re)
 # ------------------------------------------------------------------------------------------
 
+PHI_SERIES = 0.25   # below: phi_2 by its series, phi_1 = 1 - z phi_2, e^-z = 1 - z phi_1
+
+
+@_jit_inline
+def _phi_small(z):
+    """(phi_1, phi_2, e^-z) for 0 <= z < PHI_SERIES without cancellation: phi_2 = sum_k (-z)^k /
+    (k + 2)! to k = 12 (truncation < 0.25^13/15! < 6e-21), then phi_1 = 1 - z phi_2 and
+    e^-z = 1 - z phi_1 (each a sum of terms of one sign ratio <= 1/8: rounding ~1 ulp)."""
+    p2 = 1.0 / 479001600.0 - z * (1.0 / 6227020800.0 - z * (1.0 / 87178291200.0))
+    p2 = 1.0 / 40320.0 - z * (1.0 / 362880.0 - z * (1.0 / 3628800.0 - z * (1.0 / 39916800.0
+                                                                         - z * p2)))
+    p2 = 0.5 - z * (1.0 / 6.0 - z * (1.0 / 24.0 - z * (1.0 / 120.0 - z * (1.0 / 720.0 - z * (
+        1.0 / 5040.0 - z * p2)))))
+    p1 = 1.0 - z * p2
+    return p1, p2, 1.0 - z * p1
+
+
 @_jit_inline
 def _phi(z):
-    if z < 1e-5:
-        return 1.0 - z / 2 + z * z / 6, 0.5 - z / 6 + z * z / 24, 1.0 - z + z * z / 2
+    r"""(phi_1, phi_2, e^-z) of the exponential step, :math:`\varphi_1 = (1 - e^{-z})/z`,
+    :math:`\varphi_2 = (z - 1 + e^{-z})/z^2` (series below PHI_SERIES, where the closed forms
+    cancel)."""
+    if z < PHI_SERIES:
+        return _phi_small(z)
     e = math.exp(-z)
     return (1.0 - e) / z, (z - 1.0 + e) / (z * z), e
 
@@ -829,13 +850,96 @@ def track_independent(x, v, w, d, rho_p, Ep, nup, active,
 # specialised driver: no walls, only drag + body forces, inertial frame, 'analytic' scheme
 # ------------------------------------------------------------------------------------------
 
+L_SCHILLER_NAUMANN = _drag.DRAG_LAWS["schiller-naumann"].law_id
+L_SPHERE_DRAG = _drag.DRAG_LAWS["sphere-drag"].law_id
+
+
+@_jit_inline
+def cdre_sel(law, re, p):
+    """:func:`cdre` with Schiller-Naumann and sphere-drag (the same formulas as in
+    :mod:`fullmodels.dem.drag`) written with :func:`fastmath.pow_pos` and a select between the
+    regimes (vectorisable); the other laws call the registry functions."""
+    if law == L_SCHILLER_NAUMANN:
+        lo = 24.0 * (1.0 + 0.15 * _fm.pow_pos(re, 0.687))
+        hi = 0.44 * re
+        return lo if re <= 1000.0 else hi
+    if law == L_SPHERE_DRAG:
+        lo = 24.0 * (1.0 + _fm.pow_pos(re, 2.0 / 3.0) / 6.0)
+        hi = 0.424 * re
+        return lo if re <= 1000.0 else hi
+    return cdre(law, re, p)
+
+
+@_jit_inline
+def _phi_sel(z):
+    """:func:`_phi` with :func:`fastmath.exp` and both branches computed (a select)."""
+    e = _fm.exp(-z)
+    q1 = (1.0 - e) / z
+    q2 = (z - 1.0 + e) / (z * z)
+    s1, s2, s3 = _phi_small(z)
+    small = z < PHI_SERIES
+    return (s1 if small else q1), (s2 if small else q2), (s3 if small else e)
+
+
+@_jit_inline
+def _clampf(f, hi):
+    """f clamped to [0, hi]; NaN -> 0 (indices stay in bounds whatever the position)."""
+    f = f if f >= 0.0 else 0.0
+    return f if f <= hi else hi
+
+
+@_jit_inline
+def _trilinear_u_sel(fp, V, x0, x1, x2):
+    """:func:`_trilinear_u` without the early return: the cell indices are clamped into the grid
+    so that every load is in bounds, and ``ok`` reports the bounds check (vectorisable)."""
+    nx, ny, nz = V.shape[0], V.shape[1], V.shape[2]
+    fx = (x0 - fp[0]) / fp[3]
+    fy = (x1 - fp[1]) / fp[4]
+    fz = (x2 - fp[2]) / fp[5]
+    ok = ((fx >= 0.0) & (fx <= nx - 1) & (fy >= 0.0) & (fy <= ny - 1) & (fz >= 0.0)
+          & (fz <= nz - 1))
+    fx = _clampf(fx, nx - 1.0)
+    fy = _clampf(fy, ny - 1.0)
+    fz = _clampf(fz, nz - 1.0)
+    i = min(int(fx), nx - 2)
+    j = min(int(fy), ny - 2)
+    k = min(int(fz), nz - 2)
+    tx = fx - i
+    ty = fy - j
+    tz = fz - k
+    u0 = u1 = u2 = 0.0
+    for a in range(2):
+        wa = tx if a else 1.0 - tx
+        for b in range(2):
+            wb = ty if b else 1.0 - ty
+            for c in range(2):
+                wc = tz if c else 1.0 - tz
+                w = wa * wb * wc
+                u0 += w * V[i + a, j + b, k + c, 0]
+                u1 += w * V[i + a, j + b, k + c, 1]
+                u2 += w * V[i + a, j + b, k + c, 2]
+    return ok, u0, u1, u2
+
+
+@_jit_inline
+def _field_u_sel(kind, fp, grid, x0, x1, x2):
+    if kind == 5:
+        return _trilinear_u_sel(fp, grid, x0, x1, x2)
+    return field_u(kind, fp, grid, x0, x1, x2)
+
+
 def _make_free_kernel(LAW, KIND):
     """Driver specialised to drag law ``LAW`` and field kind ``KIND`` (both compile-time constants
     of the closure, so ``cdre`` and ``field_eval`` fold to the one law / field: no per-particle
     dispatch). Same physics as :func:`track_independent` in the case it covers (see
-    :func:`free_kernel`); state in structure-of-arrays layout X, V (3, n)."""
+    :func:`free_kernel`); state in structure-of-arrays layout X, V (3, n).
 
-    @numba.njit(cache=True, parallel=True, fastmath=FASTMATH)
+    The per-particle loop of a step is branch-free (bounds check, series/exponential choice in
+    ``phi`` and the drag-law regimes are selects; inactive particles are carried along unchanged)
+    and calls no libm function for Schiller-Naumann and sphere-drag (:mod:`fastmath` exp and pow),
+    so that LLVM vectorises it; particles that leave the field are handled after the loop."""
+
+    @numba.njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
     def track_free(X, V, d, rho_p, active, fp, grid, dp, gw, g, rho_f, mu, dt, nsteps, t0,
                    record_every, rec_x, rec_v, exit_id, exit_t, re_max, nsubsteps):
         n = X.shape[1]
@@ -845,71 +949,86 @@ def _make_free_kernel(LAW, KIND):
             i0 = b * BLOCK
             i1 = min(n, i0 + BLOCK)
             nb = i1 - i0
-            # per-particle constants, hoisted out of the step loop
-            cre = np.empty(nb)      # Re per unit slip speed: rho_f d / mu
-            kb = np.empty(nb)       # B per unit Cd*Re: (3 pi mu d / 24) / m
-            ga0 = np.empty(nb)      # body-force acceleration (m gw0 - mf gw1) g / m
-            ga1 = np.empty(nb)
-            ga2 = np.empty(nb)
-            rmax = np.empty(nb)
-            nst = np.zeros(nb, np.int64)
+            # block state and per-particle constants, one (NROW, BLOCK) array (rows at constant
+            # offsets: no aliasing for the vectoriser), padded lanes inactive
+            S = np.zeros((14, BLOCK))
+            nst = np.zeros(BLOCK, np.int64)
             for j in range(nb):
                 i = i0 + j
                 vol = math.pi * d[i] * d[i] * d[i] / 6.0
                 m = rho_p[i] * vol
                 mf = rho_f * vol
                 ime = 1.0 / m
-                cre[j] = rho_f * d[i] / mu
-                kb[j] = 3.0 * math.pi * mu * d[i] / 24.0 * ime
-                c = (gw[0] * m - gw[1] * mf) * ime
-                ga0[j] = c * g0
-                ga1[j] = c * g1
-                ga2[j] = c * g2
-                rmax[j] = re_max[i]
+                S[0, j], S[1, j], S[2, j] = X[0, i], X[1, i], X[2, i]
+                S[3, j], S[4, j], S[5, j] = V[0, i], V[1, i], V[2, i]
+                S[6, j] = rho_f * d[i] / mu                       # Re per unit slip speed
+                S[7, j] = 3.0 * math.pi * mu * d[i] / 24.0 * ime  # B per unit Cd*Re
+                c = (gw[0] * m - gw[1] * mf) * ime                # body-force acceleration
+                S[8, j] = c * g0
+                S[9, j] = c * g1
+                S[10, j] = c * g2
+                S[11, j] = re_max[i]
+                S[12, j] = 1.0 if active[i] else 0.0
             cnt = 0
             for step in range(nsteps):
-                for j in range(nb):
-                    i = i0 + j
-                    if not active[i]:
-                        continue
-                    x0, x1, x2 = X[0, i], X[1, i], X[2, i]
-                    r = field_u(KIND, fp, grid, x0, x1, x2)
-                    nst[j] += 1
-                    if not r[0]:
-                        exit_id[i] = EXIT_FIELD
-                        exit_t[i] = t0 + step * dt + dt
-                        active[i] = False
-                        continue
-                    u0, u1, u2 = r[1], r[2], r[3]
-                    v0, v1, v2 = V[0, i], V[1, i], V[2, i]
+                nout = 0
+                for j in range(BLOCK):
+                    act = S[12, j] != 0.0
+                    x0, x1, x2 = S[0, j], S[1, j], S[2, j]
+                    v0, v1, v2 = S[3, j], S[4, j], S[5, j]
+                    ok, u0, u1, u2 = _field_u_sel(KIND, fp, grid, x0, x1, x2)
+                    go = act & ok
+                    nst[j] += 1 if act else 0
+                    out = act & (not ok)
+                    nout += 1 if out else 0
+                    S[13, j] = 1.0 if out else 0.0
                     s0 = u0 - v0
                     s1 = u1 - v1
                     s2 = u2 - v2
-                    Re = cre[j] * math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
-                    B = kb[j] * cdre(LAW, Re, dp)
-                    a0 = B * u0 + ga0[j]
-                    a1 = B * u1 + ga1[j]
-                    a2 = B * u2 + ga2[j]
-                    p1, p2, e = _phi(B * dt)
-                    X[0, i] = x0 + dt * (v0 * p1 + a0 * dt * p2)
-                    X[1, i] = x1 + dt * (v1 * p1 + a1 * dt * p2)
-                    X[2, i] = x2 + dt * (v2 * p1 + a2 * dt * p2)
-                    V[0, i] = v0 * e + a0 * dt * p1
-                    V[1, i] = v1 * e + a1 * dt * p1
-                    V[2, i] = v2 * e + a2 * dt * p1
-                    rmax[j] = max(rmax[j], Re)
+                    Re = S[6, j] * math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+                    B = S[7, j] * cdre_sel(LAW, Re, dp)
+                    a0 = B * u0 + S[8, j]
+                    a1 = B * u1 + S[9, j]
+                    a2 = B * u2 + S[10, j]
+                    p1, p2, e = _phi_sel(B * dt)
+                    y0 = x0 + dt * (v0 * p1 + a0 * dt * p2)
+                    y1 = x1 + dt * (v1 * p1 + a1 * dt * p2)
+                    y2 = x2 + dt * (v2 * p1 + a2 * dt * p2)
+                    w0 = v0 * e + a0 * dt * p1
+                    w1 = v1 * e + a1 * dt * p1
+                    w2 = v2 * e + a2 * dt * p1
+                    S[0, j] = y0 if go else x0
+                    S[1, j] = y1 if go else x1
+                    S[2, j] = y2 if go else x2
+                    S[3, j] = w0 if go else v0
+                    S[4, j] = w1 if go else v1
+                    S[5, j] = w2 if go else v2
+                    rm = S[11, j]
+                    S[11, j] = Re if (go & (Re > rm)) else rm
+                if nout > 0:
+                    # particles whose start-of-step position is outside the field (left unchanged
+                    # above): they leave at the end of this step
+                    for j in range(nb):
+                        if S[13, j] != 0.0:
+                            exit_id[i0 + j] = EXIT_FIELD
+                            exit_t[i0 + j] = t0 + step * dt + dt
+                            active[i0 + j] = False
+                            S[12, j] = 0.0
                 cnt += 1
                 if cnt == record_every:
                     cnt = 0
                     rr = (step + 1) // record_every
-                    for i in range(i0, i1):
-                        if active[i]:
+                    for j in range(nb):
+                        if S[12, j] != 0.0:
                             for c in range(3):
-                                rec_x[rr, i, c] = X[c, i]
-                                rec_v[rr, i, c] = V[c, i]
+                                rec_x[rr, i0 + j, c] = S[c, j]
+                                rec_v[rr, i0 + j, c] = S[3 + c, j]
             for j in range(nb):
-                re_max[i0 + j] = rmax[j]
-                nsubsteps[i0 + j] += nst[j]
+                i = i0 + j
+                X[0, i], X[1, i], X[2, i] = S[0, j], S[1, j], S[2, j]
+                V[0, i], V[1, i], V[2, i] = S[3, j], S[4, j], S[5, j]
+                re_max[i] = S[11, j]
+                nsubsteps[i] += nst[j]
 
     return track_free
 
