@@ -24,7 +24,7 @@ FULL_MODEL = "fullmodels.migration"
 DEPENDS = ("fullmodels.migration", "fullmodels.fem")
 # Both plans run the coarse particle (305 nodes): refining to 598 nodes changes v by 1.4 %
 # (docs/migration.md, convergence table), far below the surface's fit error (CV, ~10 %), at
-# 2-5x the cost per point (medium measured 48 s vs 23 s per point, 2 workers). The default plan
+# twice the cost per point (medium 48 s vs coarse 23 s per point, 2 workers). The default plan
 # takes the quick plan's positions as its first 8 (Sobol' prefix), so its records are reused.
 RESOLUTIONS = {"quick": "coarse", "default": "coarse"}
 DOMAIN = Domain.of(Dimension("beta", 0.1, 0.3, log=True), Dimension("ca", 1e-3, 0.1, log=True))
