@@ -249,16 +249,25 @@ class MigrationSurfaceFit:
     def _cross_validate(self, terms, data, p, q):
         """K-fold CV. When the data hold at least 2K distinct (β, Ca_e) points, folds leave out
         whole parameter points (the error at fresh parameters, which is what a design query
-        asks); otherwise folds leave out samples."""
+        asks; the four corners of the parameter box are never left out); otherwise folds leave
+        out samples."""
         y, z, beta, ca, v_y, v_z = data
         n = y.size
         rng = np.random.default_rng(self.seed)
         groups, gid = np.unique(np.column_stack([beta, ca]), axis=0, return_inverse=True)
         gid = gid.ravel()
-        grouped = len(groups) >= 2 * self.cv_folds
+        # the corners of the (β, Ca_e) box stay in every training set: without one the fold fit
+        # extrapolates in both parameters, which no query inside the domain asks of the surface
+        corner = np.isin(groups[:, 0], groups[:, 0].min()) | np.isin(groups[:, 0],
+                                                                     groups[:, 0].max())
+        corner &= np.isin(groups[:, 1], groups[:, 1].min()) | np.isin(groups[:, 1],
+                                                                      groups[:, 1].max())
+        grouped = int(np.sum(~corner)) >= 2 * self.cv_folds
         if grouped:
             k = self.cv_folds
-            fold = (rng.permutation(len(groups)) % k)[gid]
+            gfold = np.full(len(groups), -1)
+            gfold[~corner] = rng.permutation(int(np.sum(~corner))) % k
+            fold = gfold[gid]
         else:
             k = min(self.cv_folds, n)
             fold = rng.permutation(n) % k
@@ -306,7 +315,7 @@ class MigrationSurfaceFit:
             L_rel.append(L_f / L_a - 1.0)
         if not pointwise or den == 0:
             raise ValueError("too few samples to cross-validate; add points or lower degrees")
-        rms_ref = np.sqrt(den / n)
+        rms_ref = np.sqrt(den / sum(len(e) for e in pointwise))
         out = {"surface_cv_nrmse": float(np.sqrt(num / den)),
                "surface_cv_nmax": float(worst / rms_ref), "cv_folds": float(k),
                "cv_grouped_by_parameters": float(grouped)}
