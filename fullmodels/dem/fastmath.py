@@ -127,3 +127,19 @@ def pow_pos(x, y):
     if x == 0.0:
         r = 0.0
     return r
+
+
+@intrinsic
+def prefer_wide_vectors(typingctx):
+    """Mark the enclosing compiled function ``"prefer-vector-width"="512"`` (clang's
+    ``-mprefer-vector-width=512``): LLVM's default for AVX-512 server cores is 256-bit vectors;
+    the numpy baseline's loops use 512-bit ones. A no-op where the CPU has no 512-bit vectors.
+    (llvmlite's attribute set checks names against a list without string attributes, hence the
+    plain ``set.add``.)"""
+    sig = types.none()
+
+    def codegen(context, builder, signature, args):
+        set.add(builder.function.attributes, '"prefer-vector-width"="512"')
+        return context.get_dummy_value()
+
+    return sig, codegen

@@ -928,6 +928,9 @@ def _field_u_sel(kind, fp, grid, x0, x1, x2):
     return field_u(kind, fp, grid, x0, x1, x2)
 
 
+FREE_BLOCK = 64   # particles per block of the free kernel (state (22, FREE_BLOCK) in L1)
+
+
 def _make_free_kernel(LAW, KIND):
     """Driver specialised to drag law ``LAW`` and field kind ``KIND`` (both compile-time constants
     of the closure, so ``cdre`` and ``field_eval`` fold to the one law / field: no per-particle
@@ -943,16 +946,17 @@ def _make_free_kernel(LAW, KIND):
     def track_free(X, V, d, rho_p, active, fp, grid, dp, gw, g, rho_f, mu, dt, nsteps, t0,
                    record_every, rec_x, rec_v, exit_id, exit_t, re_max, nsubsteps):
         n = X.shape[1]
-        nblocks = (n + BLOCK - 1) // BLOCK
+        nblocks = (n + FREE_BLOCK - 1) // FREE_BLOCK
         g0, g1, g2 = g[0], g[1], g[2]
         for b in numba.prange(nblocks):
-            i0 = b * BLOCK
-            i1 = min(n, i0 + BLOCK)
+            _fm.prefer_wide_vectors()
+            i0 = b * FREE_BLOCK
+            i1 = min(n, i0 + FREE_BLOCK)
             nb = i1 - i0
-            # block state and per-particle constants, one (NROW, BLOCK) array (rows at constant
+            # block state and per-particle constants, one (NROW, FREE_BLOCK) array (rows at constant
             # offsets: no aliasing for the vectoriser), padded lanes inactive
-            S = np.zeros((14, BLOCK))
-            nst = np.zeros(BLOCK, np.int64)
+            S = np.zeros((22, FREE_BLOCK))
+            nst = np.zeros(FREE_BLOCK, np.int64)
             for j in range(nb):
                 i = i0 + j
                 vol = math.pi * d[i] * d[i] * d[i] / 6.0
@@ -971,26 +975,45 @@ def _make_free_kernel(LAW, KIND):
                 S[12, j] = 1.0 if active[i] else 0.0
             cnt = 0
             for step in range(nsteps):
+                # the step in short loops over the block (stages): each loop body is small, so
+                # the out-of-order core overlaps its iterations (one long body is latency-bound)
+                for j in range(FREE_BLOCK):
+                    ok, u0, u1, u2 = _field_u_sel(KIND, fp, grid, S[0, j], S[1, j], S[2, j])
+                    S[14, j], S[15, j], S[16, j] = u0, u1, u2
+                    s0 = u0 - S[3, j]
+                    s1 = u1 - S[4, j]
+                    s2 = u2 - S[5, j]
+                    S[17, j] = S[6, j] * math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+                    S[13, j] = 1.0 if ok else 0.0
+                nbig = 0
+                for j in range(FREE_BLOCK):
+                    B = S[7, j] * cdre_sel(LAW, S[17, j], dp)
+                    S[18, j] = B
+                    nbig += 0 if B * dt < PHI_SERIES else 1
+                if nbig == 0:
+                    # every z below PHI_SERIES: _phi_sel would select the series in every lane
+                    for j in range(FREE_BLOCK):
+                        S[19, j], S[20, j], S[21, j] = _phi_small(S[18, j] * dt)
+                else:
+                    for j in range(FREE_BLOCK):
+                        S[19, j], S[20, j], S[21, j] = _phi_sel(S[18, j] * dt)
                 nout = 0
-                for j in range(BLOCK):
+                for j in range(FREE_BLOCK):
                     act = S[12, j] != 0.0
-                    x0, x1, x2 = S[0, j], S[1, j], S[2, j]
-                    v0, v1, v2 = S[3, j], S[4, j], S[5, j]
-                    ok, u0, u1, u2 = _field_u_sel(KIND, fp, grid, x0, x1, x2)
+                    ok = S[13, j] != 0.0
                     go = act & ok
                     nst[j] += 1 if act else 0
                     out = act & (not ok)
                     nout += 1 if out else 0
                     S[13, j] = 1.0 if out else 0.0
-                    s0 = u0 - v0
-                    s1 = u1 - v1
-                    s2 = u2 - v2
-                    Re = S[6, j] * math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
-                    B = S[7, j] * cdre_sel(LAW, Re, dp)
-                    a0 = B * u0 + S[8, j]
-                    a1 = B * u1 + S[9, j]
-                    a2 = B * u2 + S[10, j]
-                    p1, p2, e = _phi_sel(B * dt)
+                    x0, x1, x2 = S[0, j], S[1, j], S[2, j]
+                    v0, v1, v2 = S[3, j], S[4, j], S[5, j]
+                    B = S[18, j]
+                    Re = S[17, j]
+                    p1, p2, e = S[19, j], S[20, j], S[21, j]
+                    a0 = B * S[14, j] + S[8, j]
+                    a1 = B * S[15, j] + S[9, j]
+                    a2 = B * S[16, j] + S[10, j]
                     y0 = x0 + dt * (v0 * p1 + a0 * dt * p2)
                     y1 = x1 + dt * (v1 * p1 + a1 * dt * p2)
                     y2 = x2 + dt * (v2 * p1 + a2 * dt * p2)
