@@ -218,7 +218,7 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
           cvm=0.5, walls=(), record_every=1, scheme="analytic", contact_fraction=0.18,
           clamp_normal=True, restitution_mode="input", reach_factor=2.0, max_impacts=8,
           max_substeps=200000, threads=None, check_re_range=False, particle_contacts=None,
-          max_pair_contacts=12):
+          max_pair_contacts=12, driver="auto"):
     """Track ``particles`` through field ``fld`` for ``t_end`` seconds with flow step ``dt``.
 
     ``drag``: a registered law (:mod:`fullmodels.dem.drag`); ``forces``: names from
@@ -230,7 +230,10 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     not modified. ``particle_contacts`` (a :class:`~fullmodels.dem.contacts.ParticleContact`)
     switches on particle–particle Hertz–Mindlin contacts with a cell list; then every particle is
     sub-stepped at the contact step all the time (step-synchronous driver), which is much slower.
-    Returns a :class:`TrackResult`.
+    ``driver``: ``"auto"`` runs the vectorised kernel (:func:`fullmodels.dem.kernels.free_kernel`)
+    where it applies (at most 8 walls, all planes or outlets, drag + gravity/buoyancy, inertial frame,
+    ``analytic`` scheme, no particle contacts) and the general one otherwise; ``"general"`` forces
+    the general kernel (same physics; for cross-checks). Returns a :class:`TrackResult`.
     """
     from . import kernels as K
     import numba
@@ -252,6 +255,8 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
         raise ValueError(f"record_every must be >= 1, got {record_every}")
     if scheme not in ("analytic", "midpoint"):
         raise ValueError(f"scheme must be 'analytic' or 'midpoint', got {scheme!r}")
+    if driver not in ("auto", "general"):
+        raise ValueError(f"driver must be 'auto' or 'general', got {driver!r}")
     if not (0 < contact_fraction <= 1):
         raise ValueError(f"contact_fraction must be in (0, 1], got {contact_fraction}")
     if not (0 <= cvm <= 1):
@@ -300,19 +305,21 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     if threads is not None:
         numba.set_num_threads(int(threads))
     try:
-        free = (particle_contacts is None and nw == 0 and scheme == "analytic"
-                and not (flags & K.NEEDS_GRAD) and not np.any(Om != 0.0))
+        free = (driver == "auto" and particle_contacts is None and scheme == "analytic"
+                and not (flags & K.NEEDS_GRAD) and not np.any(Om != 0.0)
+                and nw <= K.MAX_FREE_WALLS
+                and bool(np.all((wt == K.W_PLANE) | (wt == K.W_OUTLET))))
+        driver_used = "vectorised" if free else ("pairs" if particle_contacts is not None
+                                                  else "general")
         if free:
-            # specialised structure-of-arrays driver (no walls, drag + body forces only)
-            X = np.ascontiguousarray(x.T)
-            V = np.ascontiguousarray(v.T)
+            # vectorised driver (plane walls and outlets or none; drag + body forces only)
             gw = np.array([float(bool(flags & K.F_GRAVITY)), float(bool(flags & K.F_BUOYANCY))])
-            K.free_kernel(law.law_id, kind)(
-                X, V, particles.d, particles.rho, active, fp, grid, dp, gw, g, float(fluid.rho),
-                float(fluid.mu), float(dt), nsteps, 0.0, record_every, rec_x, rec_v, exit_id,
-                exit_t, re_max, nss)
-            x[:] = X.T
-            v[:] = V.T
+            K.free_kernel(law.law_id, kind, nw)(
+                x, v, w, particles.d, particles.rho, particles.E, particles.nu, active, fp, grid,
+                dp, flags, float(cvm), gw, g, float(fluid.rho), float(fluid.mu), float(dt),
+                nsteps, 0.0, record_every, rec_x, rec_v, exit_id, exit_t, re_max, nss,
+                wt, wp, wm, tris, bool(clamp_normal), nsub, float(reach_factor), spr, incont,
+                Fc, Tc, log, nlog, peakF)
         elif particle_contacts is None:
             K.track_independent(x, v, w, particles.d, particles.rho, particles.E, particles.nu,
                                 active, kind, fp, grid, law.law_id, dp, flags, float(cvm), g, Om,
@@ -341,7 +348,8 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     final = Particles(x, v, w, particles.d.copy(), particles.rho.copy(), particles.E.copy(),
                       particles.nu.copy())
     times = np.arange(nrec) * dt * record_every
-    info = {"drag": law.name, "scheme": scheme, "dt": dt, "contact_dt_min": float(dtc.min()),
+    info = {"drag": law.name, "scheme": scheme, "dt": dt, "driver": driver_used,
+            "contact_dt_min": float(dtc.min()),
             "nsub_max": int(nsub.max()), "clamp_normal": bool(clamp_normal),
             "re_out_of_range": int(np.sum(re_max > law.re_max))}
     if check_re_range and info["re_out_of_range"]:

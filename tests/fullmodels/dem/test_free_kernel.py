@@ -1,7 +1,9 @@
-"""The specialised wall-free driver (kernels.free_kernel, chosen by tracking.track when there are no
-walls, only drag + body forces, an inertial frame and the 'analytic' scheme) against the general
-driver (kernels.track_independent, forced here by a far-away outlet, which adds no force): same
-physics, so the trajectories agree to round-off (reassociated sums: rtol 1e-12)."""
+"""The vectorised driver (kernels.free_kernel, chosen by tracking.track when there are only plane
+walls and outlets or none, only drag + body forces, an inertial frame and the 'analytic' scheme)
+against the general driver (kernels.track_independent, forced with driver="general"): same physics,
+so the trajectories agree to round-off (reassociated sums, fastmath exp/pow within 1 ulp and 3e-15:
+rtol 1e-12). With wall contacts both run the same sub-step code; the flight steps before differ
+by round-off only, which the contacts carry on (tolerance stated in that test)."""
 import numpy as np
 import pytest
 
@@ -33,7 +35,8 @@ def _pair(fld, law, forces=("gravity", "buoyancy"), **kw):
     p = _particles()
     common = dict(dt=2e-3, t_end=0.1, drag=law, forces=forces, record_every=10, **kw)
     fast = tracking.track(fld, tracking.WATER, p, **common)
-    gen = tracking.track(fld, tracking.WATER, p, walls=[FAR], **common)
+    gen = tracking.track(fld, tracking.WATER, p, driver="general", **common)
+    assert fast.info["driver"] == "vectorised" and gen.info["driver"] == "general"
     return fast, gen
 
 
@@ -65,3 +68,75 @@ def test_every_field_matches_general_driver(name):
 @pytest.mark.parametrize("forces", [(), ("gravity",), ("buoyancy",)])
 def test_body_force_switches_match(forces):
     _same(*_pair(FIELDS["uniform"], "schiller-naumann", forces=forces))
+
+
+def test_far_outlet_takes_the_vectorised_driver_and_changes_nothing():
+    fast, gen = _pair(FIELDS["solid-body"], "schiller-naumann")
+    p = _particles()
+    with_far = tracking.track(FIELDS["solid-body"], tracking.WATER, p, dt=2e-3, t_end=0.1,
+                              drag="schiller-naumann", forces=("gravity", "buoyancy"),
+                              record_every=10, walls=[FAR])
+    assert with_far.info["driver"] == "vectorised"
+    _same(with_far, gen)
+
+
+def _box(half=0.02, outlet_z=None):
+    cc = C.WallContact(C.MATERIALS["steel-seed001"], 0.48, 0.16, 0.01)
+    walls = []
+    for k in range(3):
+        for s in (-1, 1):
+            p = np.zeros(3)
+            p[k] = s * half
+            nrm = np.zeros(3)
+            nrm[k] = -s
+            if k == 2 and s == -1 and outlet_z is not None:
+                p[2] = -outlet_z
+                walls.append(C.Outlet(tuple(p), tuple(nrm), name="out"))
+                continue
+            walls.append(C.Plane(tuple(p), tuple(nrm), f"w{k}{s}", cc))
+    return walls
+
+
+def _maxdiff(a, b):
+    m = np.isfinite(a) & np.isfinite(b)
+    assert np.array_equal(m, np.isfinite(a))       # NaN (after exit) in the same places
+    return float(np.max(np.abs(a[m] - b[m]), initial=0.0))
+
+
+@pytest.mark.parametrize("outlet", [False, True])
+def test_plane_walls_match_general_driver(outlet):
+    # particles thrown at the walls of a box (sub-stepped Hertz-Mindlin impacts, friction, spin);
+    # with an outlet below instead of the floor some leave through it
+    rng = np.random.default_rng(5)
+    n = 30
+    x = rng.uniform(-0.015, 0.015, (n, 3))
+    v = rng.normal(0.0, 0.4, (n, 3))
+    d = rng.uniform(5e-4, 2e-3, n)
+    rho = rng.uniform(1200.0, 3000.0, n)
+    p = tracking.Particles.create(x, d, rho, velocity=v)
+    walls = _box(outlet_z=0.02 if outlet else None)
+    common = dict(dt=1e-3, t_end=0.2, drag="schiller-naumann", forces=("gravity", "buoyancy"),
+                  record_every=20, walls=walls, max_impacts=4)
+    fld = FIELDS["solid-body"]
+    fast = tracking.track(fld, tracking.WATER, p, **common)
+    gen = tracking.track(fld, tracking.WATER, p, driver="general", **common)
+    assert fast.info["driver"] == "vectorised"
+    assert fast.n_impacts.sum() > (10 if outlet else n)          # the walls are hit
+    if outlet:
+        assert np.sum(fast.exit_index >= 0) > 0
+    np.testing.assert_array_equal(fast.exit_index, gen.exit_index)
+    np.testing.assert_array_equal(fast.n_impacts, gen.n_impacts)
+    np.testing.assert_array_equal(fast.substeps, gen.substeps)
+    # Both run the same contact sub-steps after flight steps equal to round-off, and the impacts
+    # (stiff Hertz springs, Coulomb stick/slip switch) amplify round-off. Reference for the
+    # amplification: the general driver against itself with start positions scaled by 1 + 1e-15
+    # (measured: 7e-9 relative on positions, 1.5e-6 m/s on velocities in contact). The vectorised
+    # driver must agree with the general one within 10x that (and 1e-6 relative on positions).
+    pert = tracking.track(fld, tracking.WATER, tracking.Particles.create(x * (1 + 1e-15), d, rho,
+                                                                          velocity=v),
+                          driver="general", **common)
+    for q in (lambda r: r.positions, lambda r: r.velocities, lambda r: r.final.omega,
+              lambda r: r.impacts, lambda r: r.re_max):
+        ref = _maxdiff(q(pert), q(gen))
+        assert _maxdiff(q(fast), q(gen)) <= 10.0 * ref + 1e-15 * np.nanmax(np.abs(q(gen)))
+    np.testing.assert_allclose(fast.positions, gen.positions, rtol=1e-6, atol=1e-12)
