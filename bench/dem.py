@@ -19,8 +19,10 @@ Targets (../shared/SPEC.md, issue 5): >= 2e7 particle-steps/s per core analytic,
 best of ``--repeat`` runs and is given both in process CPU time (``cpu``: a busy machine does not
 count against it; with all threads it is per core) and in wall time (``wall``); the ratio to numpy
 uses CPU time of both at one thread. The load average is printed before and after.
-The numba rate is end to end (``tracking.track``: set-up, transposes and trajectory arrays
-included); at 1e6 particles enough steps are taken that the set-up is a few per cent.
+The numba rate is end to end (``tracking.track``: set-up and trajectory arrays included; about
+100 ns per particle, so with 50 walls steps at 1e4 or 100 steps at 1e6 it is a visible part).
+All three cases run the vectorised driver (``kernels.free_kernel``; ``TrackResult.info["driver"]``
+is ``"vectorised"``).
 """
 import argparse
 import math
