@@ -79,9 +79,13 @@ def register_migration():
         plans={"quick": PlanChoice(lambda: migration_plan(*QUICK[:2], QUICK[2], seed=0),
                                    RESOLUTIONS["quick"], "2 beta x 3 Ca_e x (8 + 5 diagonal)",
                                    fit_hyper={"surface": {"degree_s": 5, "degree_t": 4}}),
+               # degrees chosen by the grouped cross-validation among 11 candidates
+               # (docs/surrogates.md): 9/6/3 had the lowest held-out errors
                "default": PlanChoice(lambda: migration_plan(*DEFAULT[:2], DEFAULT[2], seed=0),
                                      RESOLUTIONS["default"],
-                                     "4 beta x 5 Ca_e x (16 + 5 diagonal)")},
+                                     "4 beta x 5 Ca_e x (16 + 5 diagonal)",
+                                     fit_hyper={"surface": {"degree_s": 9, "degree_t": 6,
+                                                            "degree_params": 3}})},
         fitter="calibration.fit_migration:fit_campaign",
         surrogate="calibration.fit_migration:surrogate",
         holdout=lambda n, seed: holdout_points(DOMAIN, n, seed),
