@@ -241,8 +241,7 @@ def test_seed_worked_examples_next_to_law():
     β = 0.1, Ca_e = 0.001 -> about 29 m. Printed next to the shipped surrogate's value."""
     from rom.artifact import default_artifact_dir
 
-    if not (default_artifact_dir() / "migration.json").exists():
-        pytest.skip("no shipped 'migration' artifact yet (run partrom calibrate migration)")
+    assert (default_artifact_dir() / "migration.json").exists(), "the migration artifact ships"
     for beta, ca, law_m in ((0.3, 0.1, 0.0107), (0.1, 0.001, 29.0)):
         p = run(["focus", "--beta", str(beta), "--ca", str(ca), "--json"])
         out = json.loads(p.stdout)
