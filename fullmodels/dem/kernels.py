@@ -933,7 +933,8 @@ FREE_BLOCK = 64   # particles per block of the free kernel (state (_NROWS, FREE_
 
 # rows of the block state S of the free kernel
 _R_X, _R_V, _R_CRE, _R_KB, _R_GA, _R_RMAX, _R_ACT, _R_FLAG = 0, 3, 6, 7, 8, 11, 12, 13
-_R_U, _R_RE, _R_B, _R_PHI, _R_RAD, _R_NEAR, _R_EX, _R_REACH = 14, 17, 18, 19, 22, 23, 24, 25
+_R_U, _R_RE, _R_B, _R_PHI, _R_RAD, _R_NEAR, _R_EX, _R_GMIN = 14, 17, 18, 19, 22, 23, 24, 25
+GAP_MARGIN = 1e-9   # [m] the post-step gaps are skipped for a block when provably > this
 _R_Y, _R_W, _NROWS = 26, 29, 32
 MAX_FREE_WALLS = 8    # plane walls / outlets of the vectorised driver (a compile-time count)
 # lane codes after a step (row _R_FLAG): nothing to do, left the field, sub-steps, outlet exit
@@ -942,19 +943,19 @@ _C_NONE, _C_FIELD, _C_SUB, _C_OUTLET = 0.0, 1.0, 2.0, 3.0
 
 @_jit_inline
 def _wall_tuple(wt, wp, k):
-    """(point, unit normal, solid) of plane wall / outlet k as 7 scalars; zeros if k >= nw: a
-    no-op wall (not solid; gap + R = 0, so never crossed as an outlet)."""
+    """(point, unit normal, type) of plane wall / outlet k as 7 scalars, type 1 solid, 0 outlet;
+    zeros with type -1 if k >= nw: a no-op wall (never near, never crossed)."""
     if k >= wt.shape[0]:
-        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0
     return (wp[k, 0], wp[k, 1], wp[k, 2], wp[k, 3], wp[k, 4], wp[k, 5],
             0.0 if wt[k] == W_OUTLET else 1.0)
 
 
 @_jit_inline
 def _near_plane(W, x0, x1, x2, R, reach):
-    """Within ``reach`` of the solid plane W (as :func:`_gap`)?"""
+    """(within ``reach`` of the solid plane W (as :func:`_gap`)?, its gap; +1e300 if no-op)."""
     gk = (x0 - W[0]) * W[3] + (x1 - W[1]) * W[4] + (x2 - W[2]) * W[5] - R
-    return (W[6] != 0.0) & (gk < reach)
+    return (W[6] > 0.5) & (gk < reach), (gk if W[6] >= 0.0 else 1e300)
 
 
 @_jit_inline
@@ -962,9 +963,8 @@ def _after_plane(W, k, y0, y1, y2, R, hit, ex):
     """Plane k (W) after the step: contact with a solid plane, first outlet crossed (as the gap
     tests of :func:`_advance_block`)."""
     gk = (y0 - W[0]) * W[3] + (y1 - W[1]) * W[4] + (y2 - W[2]) * W[5] - R
-    solid = W[6] != 0.0
-    take = (not solid) & (gk + R < 0.0) & (ex < 0.0)
-    return hit | (solid & (gk < 0.0)), (float(k) if take else ex)
+    take = (W[6] == 0.0) & (gk + R < 0.0) & (ex < 0.0)
+    return hit | ((W[6] > 0.5) & (gk < 0.0)), (float(k) if take else ex)
 
 
 def _make_free_kernel(LAW, KIND, NW):
@@ -1035,25 +1035,44 @@ def _make_free_kernel(LAW, KIND, NW):
                         reach = reach_factor * sp * dt + 1e-3 * R
                         x0, x1, x2 = S[0, j], S[1, j], S[2, j]
                         near = False
+                        gmin = 1e300
                         # the wall loop written out (NW is a compile-time constant): the lane loop
                         # stays innermost, so it vectorises
                         if NW > 0:
-                            near = near | _near_plane(W0, x0, x1, x2, R, reach)
+                            nk, gk = _near_plane(W0, x0, x1, x2, R, reach)
+                            near = near | nk
+                            gmin = min(gmin, gk)
                         if NW > 1:
-                            near = near | _near_plane(W1, x0, x1, x2, R, reach)
+                            nk, gk = _near_plane(W1, x0, x1, x2, R, reach)
+                            near = near | nk
+                            gmin = min(gmin, gk)
                         if NW > 2:
-                            near = near | _near_plane(W2, x0, x1, x2, R, reach)
+                            nk, gk = _near_plane(W2, x0, x1, x2, R, reach)
+                            near = near | nk
+                            gmin = min(gmin, gk)
                         if NW > 3:
-                            near = near | _near_plane(W3, x0, x1, x2, R, reach)
+                            nk, gk = _near_plane(W3, x0, x1, x2, R, reach)
+                            near = near | nk
+                            gmin = min(gmin, gk)
                         if NW > 4:
-                            near = near | _near_plane(W4, x0, x1, x2, R, reach)
+                            nk, gk = _near_plane(W4, x0, x1, x2, R, reach)
+                            near = near | nk
+                            gmin = min(gmin, gk)
                         if NW > 5:
-                            near = near | _near_plane(W5, x0, x1, x2, R, reach)
+                            nk, gk = _near_plane(W5, x0, x1, x2, R, reach)
+                            near = near | nk
+                            gmin = min(gmin, gk)
                         if NW > 6:
-                            near = near | _near_plane(W6, x0, x1, x2, R, reach)
+                            nk, gk = _near_plane(W6, x0, x1, x2, R, reach)
+                            near = near | nk
+                            gmin = min(gmin, gk)
                         if NW > 7:
-                            near = near | _near_plane(W7, x0, x1, x2, R, reach)
+                            nk, gk = _near_plane(W7, x0, x1, x2, R, reach)
+                            near = near | nk
+                            gmin = min(gmin, gk)
                         S[_R_NEAR, j] = 1.0 if near else 0.0
+                        S[_R_GMIN, j] = gmin
+                        S[_R_EX, j] = -1.0
                 for j in range(FREE_BLOCK):
                     ok, u0, u1, u2 = _field_u_sel(KIND, fp, grid, S[0, j], S[1, j], S[2, j])
                     S[14, j], S[15, j], S[16, j] = u0, u1, u2
@@ -1087,7 +1106,21 @@ def _make_free_kernel(LAW, KIND, NW):
                     S[29, j] = v0 * e + a0 * dt * p1
                     S[30, j] = v1 * e + a1 * dt * p1
                     S[31, j] = v2 * e + a2 * dt * p1
+                nclose = 0
                 if NW > 0:
+                    # the gaps after the step can only be <= 0 (contact; outlet crossed) where the
+                    # displacement is not below the smallest gap before it minus GAP_MARGIN
+                    # (|gap(y) - gap(x)| <= |y - x| for a unit normal; the margin covers the
+                    # rounding of gaps for coordinates up to ~1e6 m): skipped if none is
+                    for j in range(FREE_BLOCK):
+                        d0 = S[_R_Y, j] - S[0, j]
+                        d1 = S[_R_Y + 1, j] - S[1, j]
+                        d2 = S[_R_Y + 2, j] - S[2, j]
+                        mg = S[_R_GMIN, j] - GAP_MARGIN
+                        far = (mg > 0.0) & (d0 * d0 + d1 * d1 + d2 * d2 < mg * mg)
+                        need = (S[_R_ACT, j] != 0.0) & (S[_R_NEAR, j] == 0.0) & (not far)
+                        nclose += 1 if need else 0
+                if nclose > 0:
                     # gaps at the new position: in contact -> redo with sub-steps; outlets
                     for j in range(FREE_BLOCK):
                         R = S[_R_RAD, j]
