@@ -75,6 +75,7 @@ def register_pumps():
             fit_hyper={"degree": 3, "design": design, "fixed_geometry": FIXED,
                        "outputs": ["Q_over_a3omega", "efficiency", "force_coefficient"]},
             tolerance_key="Q_over_a3omega_loo_max_rel", tolerance_factor=2.0,
+            error_scale="rom.pump:q_error_scale",  # the LOO errors are relative to max |Q|
             description=f"{design} colloidal pump, Q/(a^3 omega) = f(W/a), seed 000"),
             replace=True))
     return out

@@ -48,6 +48,7 @@ class PumpCorrelationFit:
             self.coef_[name] = c
             self.cv_errors_[f"{name}_loo_rms_rel"] = float(np.sqrt(np.mean(loo ** 2)) / scale)
             self.cv_errors_[f"{name}_loo_max_rel"] = float(np.max(np.abs(loo)) / scale)
+            self.cv_errors_[f"{name}_scale"] = scale  # the errors above are relative to it
         self.x_range_ = (float(x.min()), float(x.max()))
         if self.efficiency_key in self.coef_:
             xo, eo, edge = optimum_from_coef(self.coef_[self.efficiency_key], self.log_x_range_)

@@ -64,6 +64,8 @@ class CampaignSpec:
     fit_hyper: dict = field(default_factory=dict)
     tolerance_key: str = None     # fit_errors metric validate compares with
     tolerance_factor: float = 2.0
+    error_scale: str = None       # "module:function"(artifact) -> the scale the tolerance is
+                                  # relative to (None: each point's own |full|)
     description: str = ""
 
     def resolved_version(self):
@@ -166,8 +168,10 @@ def validate(name, artifact, holdout, seed=0, out=None, workers=1, scheduler=Non
     """Run the full model at ``holdout`` fresh points, evaluate the surrogate there, compare.
 
     Returns a dict with keys ``name``, ``artifact``, ``points`` (each: ``parameters``, ``full``,
-    ``surrogate``, ``rel_error`` = ||s - f|| / ||f|| over ``spec.compare``),
-    ``max_rel_error``, ``rms_rel_error``, ``tolerance``, ``passed``.
+    ``surrogate``, ``rel_error`` = ||s - f|| / ||f|| over ``spec.compare``, and with a declared
+    ``spec.error_scale`` also ``scaled_error`` = ||s - f|| / scale), ``max_rel_error``,
+    ``rms_rel_error``, ``tolerance``, ``tolerance_metric`` (which of the two errors ``passed``
+    compares with it), ``passed`` (and ``error_scale``, ``max_scaled_error``).
     """
     import tempfile
 
@@ -200,7 +204,8 @@ def validate(name, artifact, holdout, seed=0, out=None, workers=1, scheduler=Non
         if tmp is not None:
             tmp.cleanup()
     surrogate = import_entry_point(spec.surrogate)
-    rows, errs = [], []
+    scale = None if spec.error_scale is None else float(import_entry_point(spec.error_scale)(art))
+    rows, errs, scaled = [], [], []
     for key, params in zip(campaign.keys(), campaign.points):
         full = by_key[key].outputs
         sur = surrogate(art, params)
@@ -209,15 +214,27 @@ def validate(name, artifact, holdout, seed=0, out=None, workers=1, scheduler=Non
         nf = float(np.linalg.norm(f))
         rel = float(np.linalg.norm(s - f) / nf) if nf > 0 else float(np.linalg.norm(s - f))
         errs.append(rel)
-        rows.append({"parameters": params, "full": {k: full[k] for k in spec.compare},
-                     "surrogate": {k: float(sur[k]) for k in spec.compare}, "rel_error": rel})
+        row = {"parameters": params, "full": {k: full[k] for k in spec.compare},
+               "surrogate": {k: float(sur[k]) for k in spec.compare}, "rel_error": rel}
+        if scale is not None:
+            row["scaled_error"] = float(np.linalg.norm(s - f) / scale)
+            scaled.append(row["scaled_error"])
+        rows.append(row)
     errs = np.array(errs)
     tol = None
     if spec.tolerance_key is not None and spec.tolerance_key in art.fit_errors:
         tol = spec.tolerance_factor * float(art.fit_errors[spec.tolerance_key])
-    return {"name": name, "artifact": art.id, "points": rows,
-            "max_rel_error": float(errs.max()), "rms_rel_error": float(np.sqrt(np.mean(errs ** 2))),
-            "tolerance": tol, "tolerance_source": (f"{spec.tolerance_factor:g} x fit_errors"
-                                                   f"[{spec.tolerance_key!r}]" if tol is not None
-                                                   else None),
-            "passed": None if tol is None else bool(errs.max() <= tol)}
+    # the tolerance is compared with the metric it was recorded in: relative to each point's
+    # |full| or, for outputs that cross zero, to the artifact's scale of that output
+    measured = errs if scale is None else np.array(scaled)
+    out = {"name": name, "artifact": art.id, "points": rows,
+           "max_rel_error": float(errs.max()), "rms_rel_error": float(np.sqrt(np.mean(errs ** 2))),
+           "tolerance": tol, "tolerance_source": (f"{spec.tolerance_factor:g} x fit_errors"
+                                                  f"[{spec.tolerance_key!r}]" if tol is not None
+                                                  else None),
+           "tolerance_metric": "rel_error" if scale is None else "scaled_error",
+           "passed": None if tol is None else bool(measured.max() <= tol)}
+    if scale is not None:
+        out["error_scale"] = scale
+        out["max_scaled_error"] = float(measured.max())
+    return out

@@ -43,9 +43,12 @@ def optimum_from_coef(coef, log_x_range, n=4001):
 
 class PumpResult(namedtuple("PumpResult", "design width_over_a Q_over_a3omega Q_m3_per_s "
                                            "efficiency force_N force_coefficient uncertainty_rel "
-                                           "artifact")):
+                                           "artifact uncertainty_abs")):
     """Pump answer. ``force_N``/``force_coefficient`` are None if the artifact has no force
-    curve; ``uncertainty_rel`` is the LOO error of Q/(a³ω) relative to its scale."""
+    curve. ``uncertainty_abs`` is the error bar of Q/(a³ω): the largest leave-one-out error of
+    the fit, which the artifact records relative to the largest |Q/(a³ω)| of the data
+    (:func:`q_error_scale`); ``uncertainty_rel`` = uncertainty_abs / |Q/(a³ω)| at the query, so
+    it grows where the flow rate is small."""
 
     __slots__ = ()
 
@@ -75,6 +78,18 @@ def _check_fixed(art, radius, height, extrapolate):
 
         from .errors import ExtrapolationWarning
         warnings.warn("extrapolating: " + msg, ExtrapolationWarning, stacklevel=3)
+
+
+def q_error_scale(art, name="Q_over_a3omega"):
+    """The scale the artifact's relative errors of output ``name`` refer to: the largest |value|
+    of the fitted data (``fit_errors[name + "_scale"]``); for artifacts written before that key
+    existed, the largest |fitted curve| over the calibrated range (equal to it within the fit
+    error)."""
+    key = f"{name}_scale"
+    if key in art.fit_errors:
+        return float(art.fit_errors[key])
+    lo, hi = art.params["log_x_range"]
+    return float(np.max(np.abs(_eval(art, name, np.exp(np.linspace(lo, hi, 513))))))
 
 
 def _eval(art, name, x):
@@ -116,13 +131,16 @@ def pump_flow_rate(design, width, radius, frequency, height=None, viscosity=1e-3
     eff = _eval(art, "efficiency", x) if "coef_efficiency" in art.arrays else None
     fc = _eval(art, "force_coefficient", x) if "coef_force_coefficient" in art.arrays else None
     force = None if fc is None else fc * 6.0 * np.pi * viscosity * omega * radius ** 2
-    unc = float(art.fit_errors.get("Q_over_a3omega_loo_max_rel", np.nan))
+    unc_abs = float(art.fit_errors.get("Q_over_a3omega_loo_max_rel", np.nan)) \
+        * q_error_scale(art)
+    with np.errstate(divide="ignore"):
+        unc = unc_abs / np.abs(q)
 
     def sc(v):
         return float(v) if v is not None and np.ndim(v) == 0 else v
 
     return PumpResult(design, sc(x), sc(q), sc(q * radius ** 3 * omega), sc(eff), sc(force),
-                      sc(fc), unc, art.id)
+                      sc(fc), sc(unc), art.id, unc_abs)
 
 
 def optimal_width(design, radius, artifact=None):

@@ -63,7 +63,7 @@ def run(args):
              f"W = {D.fmt(W, 'm')} (W/a = {r.width_over_a:.4g})"
              + ("  [efficiency-optimal width]" if args.optimize else ""),
              f"Q/(a^3 omega) = {r.Q_over_a3omega:.4g}   "
-             f"(+/- {D.fmt(100 * r.uncertainty_rel, '%', 2)})",
+             f"(+/- {r.uncertainty_abs:.2g} = {D.fmt(100 * r.uncertainty_rel, '%', 2)})",
              f"Q = {D.fmt(r.Q_m3_per_s, 'm^3/s')} = {D.fmt(r.Q_nl_per_h, 'nL/h')}",
              f"efficiency = {D.fmt(r.efficiency)}"]
     if r.force_N is not None:
@@ -76,5 +76,6 @@ def run(args):
         "Q_over_a3omega": r.Q_over_a3omega, "Q_m3_per_s": r.Q_m3_per_s,
         "Q_nl_per_h": r.Q_nl_per_h, "efficiency": r.efficiency, "force_N": r.force_N,
         "force_coefficient": r.force_coefficient, "uncertainty_rel": r.uncertainty_rel,
+        "uncertainty_Q_over_a3omega": r.uncertainty_abs,
         "optimized": bool(args.optimize), "optimum_at_boundary": at_edge,
         "artifact": r.artifact}, lines)

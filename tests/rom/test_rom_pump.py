@@ -43,3 +43,27 @@ def test_domain(toy_artifacts):
         rom.pump_flow_rate("rotary", 4e-6, 1.5e-6, 2.0, artifact=p)
     with pytest.raises(ValueError, match="positive"):
         rom.pump_flow_rate("peristaltic", 4e-6, -1.5e-6, 2.0, artifact=p)
+
+
+def test_error_bar_is_absolute_and_grows_where_q_is_small(toy_artifacts):
+    """The fit's LOO errors are relative to the data's largest |Q/(a³ω)|: the error bar is that
+    times the scale, and its ratio to the local |Q| (uncertainty_rel) grows where Q is small."""
+    from rom.pump import q_error_scale
+
+    art = rom.load_artifact(toy_artifacts["pump"])
+    W = np.geomspace(2.2, 13.5, 40) * 1.5e-6
+    r = rom.pump_flow_rate("peristaltic", W, 1.5e-6, 2.0, artifact=art)
+    scale = q_error_scale(art)
+    assert scale == pytest.approx(art.fit_errors["Q_over_a3omega_scale"])
+    q_true = np.array([analytic_pump_curves(x)[0] for x in W / 1.5e-6])
+    assert scale == pytest.approx(np.max(np.abs(q_true)), rel=0.05)
+    assert r.uncertainty_abs == pytest.approx(
+        art.fit_errors["Q_over_a3omega_loo_max_rel"] * scale)
+    assert np.allclose(r.uncertainty_rel * np.abs(r.Q_over_a3omega), r.uncertainty_abs)
+    # artifacts written before the scale was recorded: the largest |fitted curve| stands in
+    from types import SimpleNamespace
+
+    old = SimpleNamespace(params=art.params, arrays=art.arrays,
+                          fit_errors={k: v for k, v in art.fit_errors.items()
+                                      if k != "Q_over_a3omega_scale"})
+    assert q_error_scale(old) == pytest.approx(scale, rel=0.02)
