@@ -139,7 +139,10 @@ def prefer_wide_vectors(typingctx):
     sig = types.none()
 
     def codegen(context, builder, signature, args):
-        set.add(builder.function.attributes, '"prefer-vector-width"="512"')
+        try:
+            set.add(builder.function.attributes, '"prefer-vector-width"="512"')
+        except Exception:  # noqa: BLE001 -- another llvmlite: keep LLVM's default width
+            pass
         return context.get_dummy_value()
 
     return sig, codegen
