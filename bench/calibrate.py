@@ -7,7 +7,7 @@
    (scheduling, record writing), not a physics model.
 2. Surrogate evaluation rate (evaluations per second, 1e6 points) of rom.migration_velocity
    (fixed and varying parameters), rom.focusing_length (table and quadrature) and
-   rom.pump_flow_rate, on toy artifacts; target >= 1e6/s.
+   rom.pump_flow_rate, on the shipped artifacts (toy ones before they ship); target >= 1e6/s.
 3. Toy "full model" point vs one surrogate query (real full-model points: their records carry
    elapsed_s; run partrom calibrate NAME --plan quick).
 
@@ -60,15 +60,21 @@ def _rates(tmp, n=10 ** 6):
     import rom
     from calibration.toy_models import build_toy_artifacts
 
-    arts = build_toy_artifacts(tmp)
-    mig, pump = rom.load_artifact(arts["migration"]), rom.load_artifact(arts["pump"])
+    from rom.artifact import default_artifact_dir
+
+    shipped = default_artifact_dir()
+    if (shipped / "migration.json").exists() and (shipped / "pump-peristaltic.json").exists():
+        mig, pump = rom.default_artifact("migration"), rom.default_artifact("pump-peristaltic")
+    else:  # before the surrogates ship
+        arts = build_toy_artifacts(tmp)
+        mig, pump = rom.load_artifact(arts["migration"]), rom.load_artifact(arts["pump"])
     rng = np.random.default_rng(0)
     b = np.exp(rng.uniform(np.log(0.1), np.log(0.3), n))
     c = np.exp(rng.uniform(np.log(1e-3), np.log(0.1), n))
     d = 0.5 * (1 - b)
     y, z = rng.uniform(-0.9, 0.9, (2, n)) * d
     y2, z2 = rng.uniform(-0.9, 0.9, (2, n)) * 0.4
-    W = rng.uniform(3.1e-6, 20e-6, n)
+    W = rng.uniform(3.3e-6, 19.9e-6, n)  # inside the shipped pump domain, 3.2-20 um
     cases = {
         "migration_velocity, fixed (beta, ca)": (lambda: rom.migration_velocity(
             y2, z2, 0.2, 0.01, artifact=mig), n),
@@ -82,7 +88,7 @@ def _rates(tmp, n=10 ** 6):
         "focusing_length, one scalar query": (lambda: rom.focusing_length(0.3, 0.1,
                                                                         artifact=mig), 1),
     }
-    out = {}
+    out = {"artifacts": [mig.id, pump.id]}
     for label, (f, m) in cases.items():
         f()
         reps = 1 if m > 1 else 2000
@@ -112,6 +118,15 @@ def main(argv=None):
     toy_cost = a.cost
     one = res["surrogate"]["focusing_length, one scalar query"]["seconds_per_call"]
     res["toy_model_vs_surrogate_time_ratio"] = toy_cost / one
+    # real full-model points: the elapsed times the kept campaign records carry
+    import glob
+    here = os.path.dirname(os.path.abspath(__file__))
+    times = [json.load(open(f, encoding="utf-8"))["elapsed_s"] for f in
+             glob.glob(os.path.join(here, "..", "campaigns", "migration-default", "records",
+                                    "*.json"))]
+    if times:
+        res["migration_point_mean_s"] = sum(times) / len(times)
+        res["migration_point_vs_surrogate_time_ratio"] = res["migration_point_mean_s"] / one
     if a.json:
         print(json.dumps(res, indent=1))
         return 0
@@ -128,12 +143,18 @@ def main(argv=None):
             print(f"  {k:32s} {v['error']}")
     print(f"  (ideal with 1 worker: {res['campaign']['ideal_seconds_1_worker']:.2f} s; "
           f"target efficiency >= 80 %)")
-    print("surrogate evaluation rate (target >= 1e6/s):")
+    print(f"surrogate evaluation rate (target >= 1e6/s), artifacts {', '.join(res['surrogate']['artifacts'])}:")
     for k, v in res["surrogate"].items():
+        if k == "artifacts":
+            continue
         print(f"  {k:42s} {v['evaluations_per_s']:10.3g} /s  ({v['seconds_per_call'] * 1e3:.3g} "
               f"ms per call of {v['n']})")
     print(f"toy 'full model' point / one surrogate query: {res['toy_model_vs_surrogate_time_ratio']:.3g}"
-          f" (toy point cost set by --cost; time real full-model points with partrom calibrate)")
+          f" (toy point cost set by --cost)")
+    if "migration_point_vs_surrogate_time_ratio" in res:
+        print(f"migration full-model point (mean {res['migration_point_mean_s']:.1f} s over the "
+              f"kept campaign records) / one focusing-length query: "
+              f"{res['migration_point_vs_surrogate_time_ratio']:.3g}")
     return 0
 
 

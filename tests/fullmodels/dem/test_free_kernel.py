@@ -49,7 +49,17 @@ def _same(a, b):
     np.testing.assert_array_equal(a.substeps, b.substeps)
 
 
-@pytest.mark.parametrize("law", drag.drag_law_names())
+# Each case compiles its own kernel pair (~10 s cold): the default suite keeps a representative
+# law / field of each kind; the whole matrix runs in the validation step (pytest -m validation).
+DEFAULT_LAWS = ("schiller-naumann", "wen-yu")
+DEFAULT_FIELDS = ("gridded", "solid-body")
+
+
+def _matrix(names, keep):
+    return [n if n in keep else pytest.param(n, marks=pytest.mark.validation) for n in names]
+
+
+@pytest.mark.parametrize("law", _matrix(drag.drag_law_names(), DEFAULT_LAWS))
 def test_every_law_matches_general_driver(law):
     kw = {"voidage": 0.8} if drag.get_drag_law(law).uses_voidage else {}
     if law == "haider-levenspiel":
@@ -57,7 +67,7 @@ def test_every_law_matches_general_driver(law):
     _same(*_pair(FIELDS["solid-body"], law, **kw))
 
 
-@pytest.mark.parametrize("name", sorted(FIELDS))
+@pytest.mark.parametrize("name", _matrix(sorted(FIELDS), DEFAULT_FIELDS))
 def test_every_field_matches_general_driver(name):
     fast, gen = _pair(FIELDS[name], "schiller-naumann")
     _same(fast, gen)

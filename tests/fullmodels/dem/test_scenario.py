@@ -24,7 +24,7 @@ def test_user_gridded_stl_and_particle_contacts(tmp_path):
     common = """
         [run]
         dt = 1e-3
-        t_end = 0.05
+        t_end = 0.01
         record_every = 10
         [fluid]
         preset = "water"
@@ -45,6 +45,8 @@ def test_user_gridded_stl_and_particle_contacts(tmp_path):
         [particle_contacts]
         restitution = 0.45
     """
+    # 10 flow steps: the pair driver sub-steps every step at the Rayleigh step (2055 here), about
+    # 8 s a run; enough to compare the three field types
     out = []
     for fld in ('type = "user"\nfunction = "myflow:velocity"\nlower = [-0.05, -0.05, -0.01]\n'
                 'upper = [0.05, 0.05, 0.01]\nshape = [11, 11, 3]',
