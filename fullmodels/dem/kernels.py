@@ -185,31 +185,12 @@ def _trilinear(fp, V, x0, x1, x2):
 
 @_jit_inline
 def _trilinear_u(fp, V, x0, x1, x2):
-    """Velocity only of :func:`_trilinear` (same arithmetic), for drivers that need no gradient."""
-    nx, ny, nz = V.shape[0], V.shape[1], V.shape[2]
-    fx = (x0 - fp[0]) / fp[3]
-    fy = (x1 - fp[1]) / fp[4]
-    fz = (x2 - fp[2]) / fp[5]
-    if not (fx >= 0.0 and fx <= nx - 1 and fy >= 0.0 and fy <= ny - 1 and fz >= 0.0
-            and fz <= nz - 1):
+    """Velocity only of :func:`_trilinear` (same arithmetic), for drivers that need no gradient:
+    :func:`_trilinear_u_sel` (identical where the point is inside the grid) with (False, 0, 0, 0)
+    outside."""
+    ok, u0, u1, u2 = _trilinear_u_sel(fp, V, x0, x1, x2)
+    if not ok:
         return False, 0.0, 0.0, 0.0
-    i = min(int(fx), nx - 2)
-    j = min(int(fy), ny - 2)
-    k = min(int(fz), nz - 2)
-    tx = fx - i
-    ty = fy - j
-    tz = fz - k
-    u0 = u1 = u2 = 0.0
-    for a in range(2):
-        wa = tx if a else 1.0 - tx
-        for b in range(2):
-            wb = ty if b else 1.0 - ty
-            for c in range(2):
-                wc = tz if c else 1.0 - tz
-                w = wa * wb * wc
-                u0 += w * V[i + a, j + b, k + c, 0]
-                u1 += w * V[i + a, j + b, k + c, 1]
-                u2 += w * V[i + a, j + b, k + c, 2]
     return True, u0, u1, u2
 
 
@@ -890,8 +871,8 @@ def _clampf(f, hi):
 
 @_jit_inline
 def _trilinear_u_sel(fp, V, x0, x1, x2):
-    """:func:`_trilinear_u` without the early return: the cell indices are clamped into the grid
-    so that every load is in bounds, and ``ok`` reports the bounds check (vectorisable)."""
+    """Trilinear velocity without an early return: the cell indices are clamped into the grid so
+    that every load is in bounds, and ``ok`` reports the bounds check (vectorisable)."""
     nx, ny, nz = V.shape[0], V.shape[1], V.shape[2]
     fx = (x0 - fp[0]) / fp[3]
     fy = (x1 - fp[1]) / fp[4]
