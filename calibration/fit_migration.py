@@ -140,9 +140,9 @@ class MigrationSurfaceFit:
             σ = max(|v|, 0.1 |s| k_g),   k_g = RMS of |v|/|s| over the rows of its (β, Ca_e)
                                           with |s| >= 0.2 (``RELATIVE_FLOOR`` = 0.1),
 
-        i.e. relative least squares with a floor, so every parameter point counts alike and the near-axis slope v_y/s (which sets most of
-        L_focus, the integral of 1/|v_y|) is fitted to the same relative accuracy as the wall
-        region; unweighted, the near-wall rows (|v| 100-1000x larger) decide the fit and the
+        i.e. relative least squares with a floor, so every parameter point counts alike and the
+        near-axis slope v_y/s (which sets most of L_focus, the integral of 1/|v_y|) is fitted to
+        the same relative accuracy as the wall region; unweighted, the near-wall rows (|v| 100-1000x larger) decide the fit and the
         surface can push particles away from the axis. The full model's ``v_error`` is not
         used: it is pessimistic (it includes the odd part in ±Q, which the mean removes) -- on
         the quick plan it exceeds |v| at all three near-axis diagonal points of β = 0.1,
@@ -222,10 +222,8 @@ class MigrationSurfaceFit:
         if p is not None and q is not None:
             return float(p), float(q)
         s, t, b, c, v, sigma = rows
-        keep = (np.abs(v) > sigma) & (np.abs(s) > 1e-6)
-        if keep.sum() < 5:
-            keep = (np.abs(v) > 0) & (np.abs(s) > 1e-6)
-        wt = (np.abs(v[keep]) / sigma[keep])  # d ln|v| has standard deviation ~ sigma/|v|
+        keep = (np.abs(v) > 0) & (np.abs(s) > 1e-6)
+        wt = np.abs(v[keep]) / sigma[keep]  # d ln|v| has standard deviation ~ sigma/|v|
         A = np.column_stack([np.ones(keep.sum()), np.log(b[keep]), np.log(c[keep]),
                              np.log(np.abs(s[keep])), t[keep] ** 2])
         guess, *_ = np.linalg.lstsq(A * wt[:, None], np.log(np.abs(v[keep])) * wt, rcond=None)
