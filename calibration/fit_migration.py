@@ -272,7 +272,8 @@ class MigrationSurfaceFit:
         num = den = 0.0
         worst = 0.0
         pointwise, on_path, L_rel = [], [], []
-        full = self.model_()
+        # L_focus of the full fit at every parameter point, once (folds compare with it)
+        L_full, _ = focusing_quadrature(self.model_().v_y, groups[:, 0], groups[:, 1])
         for f in range(k):
             tr, te = fold != f, fold == f
             sub = tuple(None if a is None else a[tr] for a in data)
@@ -296,9 +297,10 @@ class MigrationSurfaceFit:
             on_path.append(np.sqrt(err2[on] / ref2[on]))
             # L_focus of the fold model vs the full model, at the parameter points it did not see
             # (grouped) or at every parameter point (sample folds)
-            pts = groups[np.unique(gid[te])] if grouped else groups
+            idx = np.unique(gid[te]) if grouped else np.arange(len(groups))
+            pts = groups[idx]
             L_f, _ = focusing_quadrature(m.v_y, pts[:, 0], pts[:, 1])
-            L_a, _ = focusing_quadrature(full.v_y, pts[:, 0], pts[:, 1])
+            L_a = L_full[idx]
             if not np.all(np.isfinite(L_a)):
                 bad = np.flatnonzero(~np.isfinite(L_a))[0]
                 raise ValueError(f"the fitted surface does not bring a particle to the centre at "
