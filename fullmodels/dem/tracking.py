@@ -354,11 +354,11 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
             pair_stats = np.zeros(4, np.int64)
             args += (ppm, float(skin), int(max_pair_contacts), pair_stats)
         names = list(names) + ["particle"]
+    nthreads = numba.get_num_threads() if threads is None else int(threads)
     if free:
         # vectorised driver (plane walls and outlets or none; drag + body forces only)
-        run = K.free_kernel(law.law_id, kind, nw)
+        run = K.free_kernel(law.law_id, kind, nw, parallel=n > K.FREE_BLOCK and nthreads > 1)
     elif particle_contacts is None:
-        nthreads = numba.get_num_threads() if threads is None else int(threads)
         run = K.general_driver(law.law_id, kind, parallel=n > K.BLOCK and nthreads > 1)
     elif driver_used == "cell-list":
         run = K.pair_driver(law.law_id, kind)

@@ -1,12 +1,20 @@
 """What every kernel module shares: the numba decorators, the force / wall / exit codes, and the
 dispatch over a registry generated from it (drag laws, field kinds).
 
-Dispatch: :func:`registry_dispatch` turns a tuple of compiled functions into one inline function
-``call(k, args)`` that calls function ``k`` with the tuple ``args``, as a chain of
-``if k == K: ...`` tests built from the registry (so a new drag law or field kind needs no edit
-here). Where ``k`` is a compile-time constant of a driver (see :mod:`.variants`) numba's
-dead-branch pruning keeps the one call, and only that function is compiled; with a run-time ``k``
-every entry is compiled.
+Dispatch, two forms built from the registry (so a new drag law or field kind needs no edit here):
+
+- ``registry_dispatch(functions, arity, inline=False)`` -- a chain of compiled (not inlined)
+  functions ``call(k, args)`` = ``functions[k](*args)``, one ``if k == K`` test each. The general
+  and pair drivers use it: the drag law and field kind are run-time values, so one compiled driver
+  serves every law and field.
+- ``registry_dispatch(functions, arity)`` -- the same chain inlined, for the vectorised driver,
+  where ``k`` is a compile-time constant and LLVM folds the chain to the one call (so its loops
+  stay branch-free and vectorise).
+
+Why the general path does not inline: numba's IR-level inlining (``inline="always"``) deep-copies
+the callee's IR at every call site, and nesting it (driver -> flow step -> forces -> field / drag
+dispatch -> kernel) made the first compilation of the general driver take about a minute
+(``bench/dem_compile.py``); LLVM still inlines the small callees of a compiled call.
 """
 import numba
 
@@ -17,6 +25,9 @@ from .. import forces as _forces
 FASTMATH = {"reassoc", "contract", "arcp", "afn"}
 jit = numba.njit(cache=True, fastmath=FASTMATH)
 jit_inline = numba.njit(cache=True, inline="always", fastmath=FASTMATH)
+# compiled functions called only from other kernels: no CPython or C wrapper to build (about a
+# quarter of a small function's compile time), so they cannot be called from Python
+jit_call = numba.njit(cache=True, fastmath=FASTMATH, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 
 # force flags (bit set), from the force registry
 F_PRESSURE = _forces.FORCES["pressure-gradient"].flag
@@ -33,15 +44,18 @@ W_PLANE, W_CYLINDER, W_MESH, W_OUTLET = 0, 1, 2, 3
 EXIT_NONE, EXIT_FIELD = -1, -2
 
 
-def registry_dispatch(functions, arity):
-    """Inline numba function ``call(k, args)`` = ``functions[k](*args)`` for a tuple ``args`` of
-    ``arity`` (2 or 5) arguments; see the module docstring.
+def registry_dispatch(functions, arity, inline=True):
+    """Numba function ``call(k, args)`` = ``functions[k](*args)`` for a tuple ``args`` of
+    ``arity`` (2 or 5) arguments, inlined into its callers or (``inline=False``) a compiled call;
+    see the module docstring.
 
     Each link is a closure over its function (a compiled dispatcher, possibly itself inline) and
-    its index; the links are inlined into the caller, whose cache key therefore carries no
-    dispatcher. (numba inlines no call with ``*args``, hence one link per arity.)"""
+    its index, so it is not cached on its own: inlined, or compiled into its cached callers.
+    (numba inlines no call with ``*args``, hence one link per arity.)"""
     functions = tuple(functions)
     apply = _APPLY[arity]
+    decorate = (numba.njit(inline="always") if inline
+                else numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True))
 
     def link(k0):
         head = apply(functions[k0])
@@ -49,7 +63,7 @@ def registry_dispatch(functions, arity):
             return head
         rest = link(k0 + 1)
 
-        @numba.njit(inline="always")
+        @decorate
         def call(k, args):
             if k == k0:
                 return head(k, args)

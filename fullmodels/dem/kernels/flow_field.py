@@ -11,12 +11,12 @@ import numba
 import numpy as np
 
 from .. import fields as _fields
-from .common import jit, jit_inline, registry_dispatch
+from .common import jit, jit_call, jit_inline, registry_dispatch
 
 _KINDS = tuple(_fields.FIELD_KINDS.values())
 _EVAL = tuple((jit_inline if getattr(cls, "kernel_inline", True) else jit)(cls.kernel)
               for cls in _KINDS)
-_eval_dispatch = registry_dispatch(_EVAL, 5)
+_eval_call = registry_dispatch(_EVAL, 5, inline=False)
 
 
 def _first_four(evaluate):
@@ -32,10 +32,11 @@ _velocity_dispatch = registry_dispatch(
      for cls, ev in zip(_KINDS, _EVAL)), 5)
 
 
-@jit_inline
+@jit_call
 def field_eval(kind, fp, grid, x0, x1, x2):
-    """Velocity and gradient of field kind ``kind`` at one point."""
-    return _eval_dispatch(kind, (fp, grid, x0, x1, x2))
+    """Velocity and gradient of field kind ``kind`` at one point (a compiled call; see
+    :mod:`.common`)."""
+    return _eval_call(kind, (fp, grid, x0, x1, x2))
 
 
 @jit_inline

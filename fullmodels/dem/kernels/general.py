@@ -17,21 +17,21 @@ import math
 
 import numba
 
-from .common import EXIT_FIELD, F_VMASS, FASTMATH, W_OUTLET, jit
+from .common import EXIT_FIELD, F_VMASS, FASTMATH, W_OUTLET, jit, jit_call
 from .flow_step import flow_step
 from .wall_contact import gap_of, wall_contacts
 
 BLOCK = 64   # particles advanced together step by step: independent work hides exp/pow latency
 
 
-@jit
+@jit_call
 def flow_step_call(law, kind, i, p, fl, h):
     """Non-inlined :func:`.flow_step.flow_step` (the sub-steps and the pair driver share this one
     compiled copy)."""
     return flow_step(law, kind, i, p, fl, h)
 
 
-@jit
+@jit_call
 def substeps(law, kind, i, ns, h, t, p, fl, walls, rec, m, me, I):
     """``ns`` velocity-Verlet sub-steps of length h from time t with wall contacts, particle i of
     mass m, effective mass me (virtual mass included) and moment of inertia I; True if the particle
@@ -69,7 +69,7 @@ def substeps(law, kind, i, ns, h, t, p, fl, walls, rec, m, me, I):
     return False
 
 
-@jit
+@jit_call
 def advance_block(law, kind, i0, i1, nsolid, p, fl, walls, st, rec):
     """All flow steps of particles i0..i1-1, step by step (serial; blocks run in parallel)."""
     x, v, w, d, rho_p, active = p.x, p.v, p.w, p.d, p.rho, p.active
@@ -155,9 +155,14 @@ def _make_launcher(parallel):
         """Advance every active particle ``st.nsteps`` flow steps of ``st.dt`` (each particle
         alone: walls only, no particle pairs) with drag law ``law`` and field kind ``kind``.
         Sub-steps ``dt/nsub[i]`` when within reach of a wall."""
+        # the flag read in the body puts it in the closure, which numba's on-disk cache keys on:
+        # without it the serial and the parallel launcher (same code, same name) share one entry
+        parallel_variant = parallel  # noqa: F841
         n = p.x.shape[0]
         nw = walls.wt.shape[0]
-        nsolid = 0
+        # an int64 from the start: starting from the literal 0 made numba compile advance_block
+        # twice, once for a Literal[int](0) argument
+        nsolid = n - n
         for k in range(nw):
             if walls.wt[k] != W_OUTLET:
                 nsolid += 1

@@ -8,10 +8,10 @@ out in :mod:`fullmodels.dem.contacts`); rolling friction CDT.
 """
 import math
 
-from .common import jit, jit_inline
+from .common import jit, jit_call, jit_inline
 
 
-@jit
+@jit_call
 def hertz_mindlin(delta, n0, n1, n2, vr0, vr1, vr2, wr0, wr1, wr2, R, m, Es, Gs, beta, mu_s,
                   mu_r, clamp, h, spr, Rl, Ii):
     """Hertz-Mindlin (J. Mar. Sci. Eng. 2025 eqs. 5-6; LIGGGHTS normal_model_hertz): vr = relative velocity of

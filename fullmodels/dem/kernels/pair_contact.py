@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from .common import jit
+from .common import jit, jit_call
 from .hertz_mindlin import hertz_mindlin
 
 
@@ -83,7 +83,7 @@ def count_overlaps(x, d, active):
     return cnt
 
 
-@jit
+@jit_call
 def pair_force(i, p, cells, pc, clamp, h, t, rec, nw):
     """Hertz-Mindlin force and torque (F0, F1, F2, T0, T1, T2) on particle i of ``p`` from its
     overlapping neighbours found in ``cells`` (the result of :func:`build_cells`), over a sub-step

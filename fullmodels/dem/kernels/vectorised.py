@@ -56,7 +56,7 @@ def _after_plane(W, k, y0, y1, y2, R, hit, ex):
     return hit | ((W[6] > 0.5) & (gk < 0.0)), (float(k) if take else ex)
 
 
-def _make_free_kernel(LAW, KIND, NW):
+def _make_free_kernel(LAW, KIND, NW, PARALLEL):
     """Driver specialised to drag law ``LAW``, field kind ``KIND`` and number ``NW`` of plane walls
     and outlets (0..MAX_FREE_WALLS), all compile-time constants of the closure, so ``cdre`` and
     ``field_eval`` fold to the one law / field: no per-particle dispatch. Same physics as
@@ -71,10 +71,14 @@ def _make_free_kernel(LAW, KIND, NW):
     pow), the wall loops are unrolled (NW constant), so LLVM vectorises every stage; short bodies let the core overlap iterations. Lanes that
     leave the field or an outlet, or that are (or would end) in reach of a wall, are flagged and
     handled after the stages by the general code (:func:`.general.substeps`, the same
-    velocity-Verlet contact sub-steps as the general driver)."""
+    velocity-Verlet contact sub-steps as the general driver). ``PARALLEL`` False runs the blocks
+    one after the other (same results): a run of one block needs no parallel region, whose
+    compilation (numba's parfor passes) is most of this driver's first-run cost."""
 
-    @numba.njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
+    @numba.njit(cache=True, parallel=bool(PARALLEL), fastmath=FASTMATH, error_model="numpy")
     def track_free(p, fl, walls, st, rec):
+        # in the closure, so numba's on-disk cache keys the serial and parallel variants apart
+        parallel_variant = PARALLEL  # noqa: F841
         x, v, d, rho_p, active = p.x, p.v, p.d, p.rho, p.active
         fp, grid, dp, flags, cvm, g, rho_f, mu = (fl.fp, fl.grid, fl.dp, fl.flags, fl.cvm, fl.g,
                                                   fl.rho_f, fl.mu)
@@ -291,8 +295,10 @@ def _make_free_kernel(LAW, KIND, NW):
                             I = 0.1 * m * d[i] * d[i]
                             ns = nsub[i]
                             nst[j] += ns
-                            if substeps(LAW, KIND, i, ns, dt / ns, t, p, fl, walls, rec, m, me,
-                                        I):
+                            # law and kind as run-time ints: one compiled sub-step code
+                            # for every variant (a literal would compile it per variant)
+                            if substeps(np.int64(LAW), np.int64(KIND), i, ns, dt / ns, t, p, fl,
+                                        walls, rec, m, me, I):
                                 active[i] = False
                                 S[_R_ACT, j] = 0.0
                             for c in range(3):
@@ -322,18 +328,19 @@ def _make_free_kernel(LAW, KIND, NW):
 _vectorised = variant_cache(_make_free_kernel)
 
 
-def free_kernel(law, kind, nwalls=0):
+def free_kernel(law, kind, nwalls=0, parallel=True):
     """The vectorised driver specialised to drag law id ``law``, field kind ``kind`` and the number
     ``nwalls`` (<= MAX_FREE_WALLS) of plane walls and outlets, built on first use, compiled once
     and cached on disk per triple. It covers runs with at most MAX_FREE_WALLS walls, all planes
     or outlets, with only drag, gravity and buoyancy (no force that needs the velocity gradient),
     in an inertial frame, with the ``analytic`` scheme; the general driver handles
-    everything else."""
+    everything else. ``parallel=False``: the blocks of FREE_BLOCK particles one after the other
+    (same results, no parallel region to compile)."""
     if not 0 <= nwalls <= MAX_FREE_WALLS:
         raise ValueError(f"free_kernel takes 0..{MAX_FREE_WALLS} walls, got {nwalls}")
     # compiled wall counts (fewer variants to compile): the missing walls are no-ops (zeros from
     # _wall_tuple: not solid, never crossed)
-    return _vectorised(law, kind, next(c for c in _WALL_COUNTS if c >= nwalls))
+    return _vectorised(law, kind, next(c for c in _WALL_COUNTS if c >= nwalls), bool(parallel))
 
 
 _WALL_COUNTS = (0, 2, 6, MAX_FREE_WALLS)

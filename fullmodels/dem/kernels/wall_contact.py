@@ -7,11 +7,11 @@ velocity. The wall rows ``wp`` are built by the ``params()`` of :mod:`fullmodels
 """
 import math
 
-from .common import W_CYLINDER, W_OUTLET, W_PLANE, jit, jit_inline
+from .common import W_CYLINDER, W_OUTLET, W_PLANE, jit, jit_call
 from .hertz_mindlin import hertz_mindlin
 
 
-@jit
+@jit_call
 def _closest_on_triangle(px, py, pz, T):
     """Closest point to p on triangle T (3, 3) (Ericson, Real-Time Collision Detection 5.1.5)."""
     ax, ay, az = T[0, 0], T[0, 1], T[0, 2]
@@ -51,7 +51,7 @@ def _closest_on_triangle(px, py, pz, T):
     return ax + abx * v + acx * w, ay + aby * v + acy * w, az + abz * v + acz * w
 
 
-@jit
+@jit_call
 def wall_gap(wt, wp, tris, x0, x1, x2, R):
     """Gap (centre distance minus radius), unit normal from wall to particle, wall velocity at the
     contact point and wall angular velocity."""
@@ -108,7 +108,7 @@ def wall_gap(wt, wp, tris, x0, x1, x2, R):
     return -R, 1.0, 0.0, 0.0, z, z, z, z, z, z
 
 
-@jit_inline
+@jit_call
 def gap_of(wt, wp, k, tris, x0, x1, x2, R):
     """Gap of wall k only (as :func:`wall_gap`), planes and outlets inline and read in place
     (no row view): the per-step reach tests."""
@@ -119,7 +119,7 @@ def gap_of(wt, wp, k, tris, x0, x1, x2, R):
     return wall_gap(t, wp[k], tris, x0, x1, x2, R)[0]
 
 
-@jit
+@jit_call
 def wall_contacts(i, p, m, walls, rec, h, t):
     """Contact force and torque of all ``walls`` (:class:`.state.Walls`) on particle i of ``p``
     (mass m) over a sub-step h ending at time t; updates the springs, the impact log and the exit
