@@ -489,6 +489,16 @@ def _kill_pool(pool):
     manager = getattr(pool, "_executor_manager_thread", None)
     if manager is not None:
         manager.join(timeout=5)
+        # At exit CPython 3.11 wakes every executor's manager thread through a pipe that the
+        # manager closes as it ends, with no lock between the two: when the manager is still
+        # ending (a loaded machine), "OSError: Bad file descriptor" lands on stderr as an ignored
+        # exception. The workers are dead and the manager sees their sentinels: it needs no
+        # wake-up, so take it off that list (the interpreter still joins the thread at exit).
+        from concurrent.futures import process as _futures_process
+
+        wakeups = getattr(_futures_process, "_threads_wakeups", None)
+        if wakeups is not None:
+            wakeups.pop(manager, None)
 
 
 def _run_pool(todo, campaign, finish, workers, max_in_flight, ready, stop):
