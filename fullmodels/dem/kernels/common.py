@@ -1,22 +1,24 @@
 """What every kernel module shares: the numba decorators, the force / wall / exit codes, and the
 dispatch over a registry generated from it (drag laws, field kinds).
 
-Dispatch, two forms built from the registry (so a new drag law or field kind needs no edit here):
+Dispatch (:func:`registry_select`, built from the registry, so a new drag law or field kind needs
+no edit here): ``select(k, args)`` = ``functions[k](*args)``.
 
-- ``registry_dispatch(functions, arity, inline=False)`` -- a chain of compiled (not inlined)
-  functions ``call(k, args)`` = ``functions[k](*args)``, one ``if k == K`` test each. The general
-  and pair drivers use it: the drag law and field kind are run-time values, so one compiled driver
-  serves every law and field.
-- ``registry_dispatch(functions, arity)`` -- the same chain inlined, for the vectorised driver,
-  where ``k`` is a compile-time constant and LLVM folds the chain to the one call (so its loops
-  stay branch-free and vectorise).
+- The drivers make the drag law and field kind compile-time constants (``numba.literally`` in
+  the general and pair drivers; closure constants in the vectorised one). ``select`` then
+  resolves to the one registry function while numba types the call, and only that function is
+  compiled and inlined: a run compiles only the law and field it uses.
+- With a run-time ``k`` (the tests' vector entry points) it is a chain of compiled, not inlined,
+  ``if k == K`` links (:func:`registry_dispatch` with ``inline=False``).
 
-Why the general path does not inline: numba's IR-level inlining (``inline="always"``) deep-copies
-the callee's IR at every call site, and nesting it (driver -> flow step -> forces -> field / drag
-dispatch -> kernel) made the first compilation of the general driver take about a minute
-(``bench/dem_compile.py``); LLVM still inlines the small callees of a compiled call.
+Why not an inlined chain for every ``k``: numba's IR-level inlining (``inline="always"``)
+deep-copies the callee's IR at each call site, and inlining every law and field kind through
+driver -> flow step -> forces -> dispatch made the general driver's first compilation take about
+a minute (``bench/dem_compile.py``).
 """
 import numba
+from numba import types
+from numba.extending import overload
 
 from .. import forces as _forces
 
@@ -105,3 +107,34 @@ def variant_cache(make):
     get.__doc__ = make.__doc__
     get.__name__ = make.__name__.replace("_make_", "")
     return get
+
+
+def registry_select(functions, arity, name):
+    """Python stub ``select(k, args)`` = ``functions[k](*args)`` for numba code, resolved while
+    numba types the call (see the module docstring): an integer-literal ``k`` calls (and
+    inlines) that one function; a run-time ``k`` calls a chain of compiled links. ``name`` names
+    the stub in numba's messages."""
+    functions = tuple(functions)
+    apply = _APPLY[arity]
+    direct = tuple(apply(fn) for fn in functions)
+    chain = registry_dispatch(functions, arity, inline=False)
+
+    def select(k, args):
+        raise TypeError(f"{name} is callable from numba code only")
+
+    select.__name__ = select.__qualname__ = name
+
+    @overload(select, inline="always", prefer_literal=True)
+    def _select(k, args):
+        if isinstance(k, types.IntegerLiteral):
+            one = direct[min(k.literal_value, len(direct) - 1)]
+
+            def call_one(k, args):
+                return one(k, args)
+            return call_one
+
+        def call_chain(k, args):
+            return chain(k, args)
+        return call_chain
+
+    return select

@@ -11,12 +11,12 @@ import numba
 import numpy as np
 
 from .. import fields as _fields
-from .common import jit, jit_call, jit_inline, registry_dispatch
+from .common import jit, jit_call, jit_inline, registry_dispatch, registry_select
 
 _KINDS = tuple(_fields.FIELD_KINDS.values())
 _EVAL = tuple((jit_inline if getattr(cls, "kernel_inline", True) else jit)(cls.kernel)
               for cls in _KINDS)
-_eval_call = registry_dispatch(_EVAL, 5, inline=False)
+_eval_select = registry_select(_EVAL, 5, "field_eval_select")
 
 
 def _first_four(evaluate):
@@ -34,9 +34,9 @@ _velocity_dispatch = registry_dispatch(
 
 @jit_call
 def field_eval(kind, fp, grid, x0, x1, x2):
-    """Velocity and gradient of field kind ``kind`` at one point (a compiled call; see
-    :mod:`.common`)."""
-    return _eval_call(kind, (fp, grid, x0, x1, x2))
+    """Velocity and gradient of field kind ``kind`` at one point (only that kind's kernel is
+    compiled where ``kind`` is a compile-time constant: :func:`.common.registry_select`)."""
+    return _eval_select(kind, (fp, grid, x0, x1, x2))
 
 
 @jit_inline

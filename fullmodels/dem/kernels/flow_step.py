@@ -12,8 +12,8 @@ second order). The spin follows the same scheme with the viscous torque implicit
 and their sources: :mod:`fullmodels.dem.forces`.
 
 Drag: the ``cdre_fn`` of every law of :data:`fullmodels.dem.drag.DRAG_LAWS`, compiled by numba and
-dispatched by ``law_id`` (:func:`.common.registry_dispatch`). The force evaluation and the flow step
-are compiled functions called by the drivers, not inlined into them (see :mod:`.common`).
+dispatched by ``law_id`` (:func:`.common.registry_select`: the drivers compile only the law they
+run).
 """
 import math
 
@@ -22,18 +22,19 @@ import numpy as np
 from .. import drag as _drag
 from .. import fastmath as _fm
 from .common import (F_BUOYANCY, F_GRAVITY, F_MAGNUS, F_PRESSURE, F_SAFFMAN, F_TORQUE, F_VMASS,
-                     NEEDS_GRAD, jit, jit_call, jit_inline, registry_dispatch)
+                     NEEDS_GRAD, jit, jit_call, jit_inline, registry_select)
 from .flow_field import field_eval
 
 _LAWS = sorted(_drag.DRAG_LAWS.values(), key=lambda law: law.law_id)
 assert [law.law_id for law in _LAWS] == list(range(len(_LAWS)))
-_cdre_call = registry_dispatch((jit(law.cdre_fn) for law in _LAWS), 2, inline=False)
+_cdre_select = registry_select((jit(law.cdre_fn) for law in _LAWS), 2, "cdre_select")
 
 
 @jit_call
 def cdre(law, re, p):
-    """Cd*Re of drag law ``law`` (its ``law_id``), the registry functions compiled by numba."""
-    return _cdre_call(law, (re, p))
+    """Cd*Re of drag law ``law`` (its ``law_id``), the registry functions compiled by numba (only
+    that law's where ``law`` is a compile-time constant: :func:`.common.registry_select`)."""
+    return _cdre_select(law, (re, p))
 
 
 @jit
@@ -61,8 +62,7 @@ def cdre_sel(law, re, p):
         lo = 24.0 * (1.0 + _fm.pow_pos(re, 2.0 / 3.0) / 6.0)
         hi = 0.424 * re
         return lo if re <= 1000.0 else hi
-    # a run-time int: the one compiled cdre, whatever constant law a vectorised variant passes
-    return cdre(np.int64(law), re, p)
+    return cdre(law, re, p)
 
 
 # ------------------------------------------------------------------------------------------
@@ -86,7 +86,7 @@ def phi_small(z):
     return p1, p2, 1.0 - z * p1
 
 
-@jit_call
+@jit_inline
 def phi(z):
     r"""(phi_1, phi_2, e^-z) of the exponential step, :math:`\varphi_1 = (1 - e^{-z})/z`,
     :math:`\varphi_2 = (z - 1 + e^{-z})/z^2` (series below PHI_SERIES, where the closed forms
@@ -224,7 +224,8 @@ def flow_rates(law, kind, fl, x0, x1, x2, v0, v1, v2, w0, w1, w2, d, rho_p):
 def flow_step(law, kind, i, p, fl, h):
     """Exponential (OpenFOAM 'analytical') or exponential-midpoint flow step of length h of
     particle i of ``p`` (:class:`.state.Particles`) in ``fl``: (ok, Re); ok False if it left the
-    field."""
+    field. (Inlined into :func:`.general.flow_step_call`, the one compiled copy per law and
+    field kind that every driver calls.)"""
     x, v, w = p.x, p.v, p.w
     d, rho_p = p.d[i], p.rho[i]
     e0, e1, e2 = x[i, 0], x[i, 1], x[i, 2]

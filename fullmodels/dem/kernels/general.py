@@ -17,17 +17,18 @@ import math
 
 import numba
 
-from .common import EXIT_FIELD, F_VMASS, FASTMATH, W_OUTLET, jit, jit_call
+from .common import EXIT_FIELD, F_VMASS, FASTMATH, W_OUTLET, jit_call, variant_cache
 from .flow_step import flow_step
-from .wall_contact import gap_of, wall_contacts
+from .wall_contact import gap_of, plane_gap, wall_contacts
 
 BLOCK = 64   # particles advanced together step by step: independent work hides exp/pow latency
 
 
 @jit_call
 def flow_step_call(law, kind, i, p, fl, h):
-    """Non-inlined :func:`.flow_step.flow_step` (the sub-steps and the pair driver share this one
-    compiled copy)."""
+    """:func:`.flow_step.flow_step`, compiled once per drag law and field kind (the drivers pass
+    both as compile-time constants) and called by every driver: one copy of the flow step's
+    inlined code to compile, not one per call site."""
     return flow_step(law, kind, i, p, fl, h)
 
 
@@ -70,8 +71,11 @@ def substeps(law, kind, i, ns, h, t, p, fl, walls, rec, m, me, I):
 
 
 @jit_call
-def advance_block(law, kind, i0, i1, nsolid, p, fl, walls, st, rec):
-    """All flow steps of particles i0..i1-1, step by step (serial; blocks run in parallel)."""
+def advance_block(law, kind, i0, i1, solid, p, fl, walls, st, rec):
+    """All flow steps of particles i0..i1-1, step by step (serial; blocks run in parallel).
+    ``solid``: None when no wall is solid (outlets only, or none), so that numba prunes the
+    contact code and does not compile it (``is None`` of an argument is resolved at compile
+    time); otherwise the number of solid walls."""
     x, v, w, d, rho_p, active = p.x, p.v, p.w, p.d, p.rho, p.active
     wt, wp, tris = walls.wt, walls.wp, walls.tris
     dt, nsteps, t0, record_every, nsub, reach_factor = st
@@ -88,7 +92,7 @@ def advance_block(law, kind, i0, i1, nsolid, p, fl, walls, st, rec):
             R = 0.5 * d[i]
             # within reach of a (non-outlet) wall at the start (gap < path bound over the step)?
             near = False
-            if nsolid > 0:
+            if solid is not None:
                 x0, x1, x2 = x[i, 0], x[i, 1], x[i, 2]
                 sp = math.sqrt(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2)
                 reach = reach_factor * sp * dt + 1e-3 * R
@@ -102,12 +106,16 @@ def advance_block(law, kind, i0, i1, nsolid, p, fl, walls, st, rec):
                 xs0, xs1, xs2 = x[i, 0], x[i, 1], x[i, 2]
                 vs0, vs1, vs2 = v[i, 0], v[i, 1], v[i, 2]
                 ws0, ws1, ws2 = w[i, 0], w[i, 1], w[i, 2]
-                ok, Re = flow_step(law, kind, i, p, fl, dt)
+                ok, Re = flow_step_call(law, kind, i, p, fl, dt)
                 ex = -1
                 if ok:
                     x0, x1, x2 = x[i, 0], x[i, 1], x[i, 2]
                     for k in range(nw):
-                        gk = gap_of(wt, wp, k, tris, x0, x1, x2, R)
+                        if solid is None:
+                            # outlets only (planes): the general wall code is not compiled
+                            gk = plane_gap(wp, k, x0, x1, x2, R)
+                        else:
+                            gk = gap_of(wt, wp, k, tris, x0, x1, x2, R)
                         if wt[k] == W_OUTLET:
                             if gk + R < 0.0 and ex < 0:
                                 ex = k
@@ -129,15 +137,17 @@ def advance_block(law, kind, i0, i1, nsolid, p, fl, walls, st, rec):
                 x[i, 0], x[i, 1], x[i, 2] = xs0, xs1, xs2
                 v[i, 0], v[i, 1], v[i, 2] = vs0, vs1, vs2
                 w[i, 0], w[i, 1], w[i, 2] = ws0, ws1, ws2
-            # near a wall: nsub velocity-Verlet sub-steps with contacts (rare: not inlined)
-            m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
-            cv = cvm if (flags & F_VMASS) else 0.0
-            me = m + cv * rho_f * math.pi * d[i] ** 3 / 6.0
-            I = 0.1 * m * d[i] * d[i]
-            ns = nsub[i]
-            nsubsteps[i] += ns
-            if substeps(law, kind, i, ns, dt / ns, t, p, fl, walls, rec, m, me, I):
-                active[i] = False
+            if solid is not None:
+                # near a wall: nsub velocity-Verlet sub-steps with contacts (not reached without
+                # a solid wall: a step then ends in no contact)
+                m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
+                cv = cvm if (flags & F_VMASS) else 0.0
+                me = m + cv * rho_f * math.pi * d[i] ** 3 / 6.0
+                I = 0.1 * m * d[i] * d[i]
+                ns = nsub[i]
+                nsubsteps[i] += ns
+                if substeps(law, kind, i, ns, dt / ns, t, p, fl, walls, rec, m, me, I):
+                    active[i] = False
         cnt += 1
         if cnt == record_every:
             cnt = 0
@@ -149,38 +159,38 @@ def advance_block(law, kind, i0, i1, nsolid, p, fl, walls, st, rec):
                         rec_v[r, i, c] = v[i, c]
 
 
-def _make_launcher(parallel):
-    @numba.njit(cache=True, parallel=parallel, fastmath=FASTMATH)
-    def track_independent(law, kind, p, fl, walls, st, rec):
+def _make_launcher(LAW, KIND, PARALLEL):
+    """The general driver for drag law ``LAW`` and field kind ``KIND``, closure constants that
+    reach every callee as compile-time constants, so only that law's and kind's functions are
+    compiled (:func:`.common.registry_select`); ``PARALLEL`` False runs the blocks one after the
+    other (a run of one block, or one thread, needs no parallel region, whose compilation costs
+    more than the rest of the driver)."""
+
+    @numba.njit(cache=True, parallel=bool(PARALLEL), fastmath=FASTMATH)
+    def track_independent(solid, p, fl, walls, st, rec):
         """Advance every active particle ``st.nsteps`` flow steps of ``st.dt`` (each particle
-        alone: walls only, no particle pairs) with drag law ``law`` and field kind ``kind``.
-        Sub-steps ``dt/nsub[i]`` when within reach of a wall."""
+        alone: walls only, no particle pairs). Sub-steps ``dt/nsub[i]`` when within reach of a
+        wall; ``solid`` None: no solid wall (see :func:`advance_block`)."""
         # the flag read in the body puts it in the closure, which numba's on-disk cache keys on:
         # without it the serial and the parallel launcher (same code, same name) share one entry
-        parallel_variant = parallel  # noqa: F841
+        parallel_variant = PARALLEL  # noqa: F841
         n = p.x.shape[0]
-        nw = walls.wt.shape[0]
-        # an int64 from the start: starting from the literal 0 made numba compile advance_block
-        # twice, once for a Literal[int](0) argument
-        nsolid = n - n
-        for k in range(nw):
-            if walls.wt[k] != W_OUTLET:
-                nsolid += 1
         nblocks = (n + BLOCK - 1) // BLOCK
         for b in numba.prange(nblocks):
-            advance_block(law, kind, b * BLOCK, min(n, (b + 1) * BLOCK), nsolid, p, fl, walls,
+            advance_block(LAW, KIND, b * BLOCK, min(n, (b + 1) * BLOCK), solid, p, fl, walls,
                           st, rec)
 
     return track_independent
 
 
-# the blocks in parallel, and one after the other: a run of one block (or one thread) needs no
-# parallel region, whose compilation costs more than the rest of the driver
-_LAUNCHERS = {True: _make_launcher(True), False: _make_launcher(False)}
+_launcher = variant_cache(_make_launcher)
 
 
-def general_driver(law, kind, parallel=True):
+def general_driver(law, kind, parallel=True, solid_walls=1):
     """The general driver for drag law id ``law`` and field kind id ``kind``: a callable
-    ``(particles, flow, walls, stepping, records)`` (:mod:`.state`); ``parallel=False`` runs the
-    blocks of ``BLOCK`` particles one after the other (same results)."""
-    return functools.partial(_LAUNCHERS[bool(parallel)], int(law), int(kind))
+    ``(particles, flow, walls, stepping, records)`` (:mod:`.state`), built on first use and
+    cached on disk per (law, kind, parallel); ``parallel=False`` runs the blocks of ``BLOCK``
+    particles one after the other (same results). ``solid_walls``: the number of walls that are
+    not outlets; with none, the contact code is not compiled."""
+    solid = int(solid_walls) if solid_walls else None
+    return functools.partial(_launcher(law, kind, bool(parallel)), solid)

@@ -8,7 +8,7 @@ out in :mod:`fullmodels.dem.contacts`); rolling friction CDT.
 """
 import math
 
-from .common import jit, jit_call, jit_inline
+from .common import jit_call, jit_inline
 
 
 @jit_call

@@ -295,10 +295,9 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
                             I = 0.1 * m * d[i] * d[i]
                             ns = nsub[i]
                             nst[j] += ns
-                            # law and kind as run-time ints: one compiled sub-step code
-                            # for every variant (a literal would compile it per variant)
-                            if substeps(np.int64(LAW), np.int64(KIND), i, ns, dt / ns, t, p, fl,
-                                        walls, rec, m, me, I):
+                            # LAW, KIND constants: the general driver's variant of substeps
+                            if substeps(LAW, KIND, i, ns, dt / ns, t, p, fl, walls, rec, m, me,
+                                        I):
                                 active[i] = False
                                 S[_R_ACT, j] = 0.0
                             for c in range(3):

@@ -17,216 +17,225 @@ import math
 import numba
 import numpy as np
 
-from .common import EXIT_FIELD, F_GRAVITY, F_VMASS, FASTMATH, W_OUTLET, W_PLANE
+from .common import EXIT_FIELD, F_GRAVITY, F_VMASS, FASTMATH, W_OUTLET, W_PLANE, variant_cache
 from .general import flow_step_call
 from .hertz_mindlin import hertz_mindlin_inline, rolling_torque
 from .neighbours import build_neighbour_list, carry_pair_state, needs_rebuild
 from .wall_contact import gap_of, wall_contacts
 
 
-@numba.njit(cache=True, fastmath=FASTMATH)
-def track_verlet_pairs(law, kind, ballistic, p, fl, walls, st, rec, ppm, skin, max_contacts,
-                       stats):
-    """Drag law ``law``, field kind ``kind``; ``ballistic`` (no fluid): the flow step is the exact
-    free flight under gravity, x += h v + h^2 g / 2, v += h g. ``stats`` (4,) int64 out: status
-    (0 ok, 1 too many contacts), particle, its touching contacts, number of list builds."""
-    x, v, w, d, rho_p, Ep, nup, active = p
-    flags, cvm, rho_f = fl.flags, fl.cvm, fl.rho_f
-    wt, wp, tris, clamp = walls.wt, walls.wp, walls.tris, walls.clamp
-    incont = rec.incont
-    dt, nsteps, t0, record_every = st.dt, st.nsteps, st.t0, st.record_every
-    nsub_all = st.nsub.max()
-    rec_x, rec_v, Fc, Tc = rec.rec_x, rec.rec_v, rec.Fc, rec.Tc
-    exit_id, exit_t, re_max, nsubsteps = rec.exit_id, rec.exit_t, rec.re_max, rec.nsubsteps
-    log, nlog, peakF = rec.log, rec.nlog, rec.peak_force
-    KL = log.shape[1]
-    beta, mu_s, mu_r = ppm[0], ppm[1], ppm[2]
-    n = x.shape[0]
-    nw = walls.wt.shape[0]
-    h = dt / nsub_all
-    # per-particle constants
-    R = 0.5 * d
-    m = rho_p * math.pi * d ** 3 / 6.0
-    me = m + ((cvm if (flags & F_VMASS) else 0.0) * rho_f) * math.pi * d ** 3 / 6.0
-    I = 0.1 * m * d * d
-    ce = (1.0 - nup ** 2) / Ep                       # 1/E* = ce_i + ce_j
-    cg = 2.0 * (2.0 - nup) * (1.0 + nup) / Ep        # 1/G* = cg_i + cg_j
-    gb = fl.g * (1.0 if (flags & F_GRAVITY) else 0.0)
-    F = np.zeros((n, 6))
-    ntouch = np.zeros(n, np.int64)
-    leave = np.zeros(n, np.bool_)
-    start, nbr = build_neighbour_list(x, d, active, skin)
-    spr = np.zeros((nbr.shape[0], 3))
-    touch = np.zeros(nbr.shape[0], np.int8)
-    x_built = x.copy()
-    stats[3] = 1
-    for step in range(nsteps):
-        for s in range(nsub_all):
-            ts = t0 + step * dt + s * h
-            for i in range(n):
-                if not active[i]:
-                    continue
-                for c in range(3):
-                    v[i, c] += 0.5 * h * Fc[i, c] / me[i]
-                    w[i, c] += 0.5 * h * Tc[i, c] / I[i]
-                nsubsteps[i] += 1
-                if ballistic:
+def _make_verlet_pairs(LAW, KIND):
+    """The Verlet-list pair driver for drag law ``LAW`` and field kind ``KIND`` (closure
+    constants: only their functions are compiled, :func:`.common.registry_select`)."""
+
+    @numba.njit(cache=True, fastmath=FASTMATH)
+    def track_verlet_pairs(ballistic, p, fl, walls, st, rec, ppm, skin, max_contacts,
+                           stats):
+        """``ballistic`` (no fluid): the flow step is the exact free flight under gravity,
+        x += h v + h^2 g / 2, v += h g. ``stats`` (4,) int64 out: status (0 ok, 1 too many
+        contacts), particle, its touching contacts, number of list builds."""
+        x, v, w, d, rho_p, Ep, nup, active = p
+        flags, cvm, rho_f = fl.flags, fl.cvm, fl.rho_f
+        wt, wp, tris, clamp = walls.wt, walls.wp, walls.tris, walls.clamp
+        incont = rec.incont
+        dt, nsteps, t0, record_every = st.dt, st.nsteps, st.t0, st.record_every
+        nsub_all = st.nsub.max()
+        rec_x, rec_v, Fc, Tc = rec.rec_x, rec.rec_v, rec.Fc, rec.Tc
+        exit_id, exit_t, re_max, nsubsteps = rec.exit_id, rec.exit_t, rec.re_max, rec.nsubsteps
+        log, nlog, peakF = rec.log, rec.nlog, rec.peak_force
+        KL = log.shape[1]
+        beta, mu_s, mu_r = ppm[0], ppm[1], ppm[2]
+        n = x.shape[0]
+        nw = walls.wt.shape[0]
+        h = dt / nsub_all
+        # per-particle constants
+        R = 0.5 * d
+        m = rho_p * math.pi * d ** 3 / 6.0
+        me = m + ((cvm if (flags & F_VMASS) else 0.0) * rho_f) * math.pi * d ** 3 / 6.0
+        I = 0.1 * m * d * d
+        ce = (1.0 - nup ** 2) / Ep                       # 1/E* = ce_i + ce_j
+        cg = 2.0 * (2.0 - nup) * (1.0 + nup) / Ep        # 1/G* = cg_i + cg_j
+        gb = fl.g * (1.0 if (flags & F_GRAVITY) else 0.0)
+        F = np.zeros((n, 6))
+        ntouch = np.zeros(n, np.int64)
+        leave = np.zeros(n, np.bool_)
+        start, nbr = build_neighbour_list(x, d, active, skin)
+        spr = np.zeros((nbr.shape[0], 3))
+        touch = np.zeros(nbr.shape[0], np.int8)
+        x_built = x.copy()
+        stats[3] = 1
+        for step in range(nsteps):
+            for s in range(nsub_all):
+                ts = t0 + step * dt + s * h
+                for i in range(n):
+                    if not active[i]:
+                        continue
                     for c in range(3):
-                        x[i, c] += h * (v[i, c] + 0.5 * h * gb[c])
-                        v[i, c] += h * gb[c]
-                    continue
-                ok, Re = flow_step_call(law, kind, i, p, fl, h)
-                if not ok:
-                    exit_id[i] = EXIT_FIELD
-                    exit_t[i] = ts + h
-                    active[i] = False
-                elif Re > re_max[i]:
-                    re_max[i] = Re
-            if needs_rebuild(x, x_built, active, skin):
-                start_n, nbr_n = build_neighbour_list(x, d, active, skin)
-                spr, touch = carry_pair_state(start, nbr, spr, touch, start_n, nbr_n)
-                start, nbr = start_n, nbr_n
-                x_built[:] = x
-                stats[3] += 1
-            F[:] = 0.0
-            ntouch[:] = 0
-            for i in range(n):
-                if not active[i]:
-                    continue
-                Ri = R[i]
-                for k in range(start[i], start[i + 1]):
-                    j = nbr[k]
-                    if not active[j]:
-                        touch[k] = 0
+                        v[i, c] += 0.5 * h * Fc[i, c] / me[i]
+                        w[i, c] += 0.5 * h * Tc[i, c] / I[i]
+                    nsubsteps[i] += 1
+                    if ballistic:
+                        for c in range(3):
+                            x[i, c] += h * (v[i, c] + 0.5 * h * gb[c])
+                            v[i, c] += h * gb[c]
                         continue
-                    dx0 = x[i, 0] - x[j, 0]
-                    dx1 = x[i, 1] - x[j, 1]
-                    dx2 = x[i, 2] - x[j, 2]
-                    dist2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
-                    Rj = R[j]
-                    rr = Ri + Rj
-                    if dist2 >= rr * rr or dist2 == 0.0:
-                        if touch[k]:
-                            touch[k] = 0
-                            spr[k, 0] = spr[k, 1] = spr[k, 2] = 0.0
-                        continue
-                    dist = math.sqrt(dist2)
-                    delta = rr - dist
-                    n0, n1, n2 = dx0 / dist, dx1 / dist, dx2 / dist    # from j to i
-                    Rs = Ri * Rj / rr
-                    ms = m[i] * m[j] / (m[i] + m[j])
-                    Es = 1.0 / (ce[i] + ce[j])
-                    Gs = 1.0 / (cg[i] + cg[j])
-                    # contact-point velocities: v_i + w_i x (-Ri n) - (v_j + w_j x (Rj n))
-                    vr0 = (v[i, 0] - Ri * (w[i, 1] * n2 - w[i, 2] * n1)
-                           - v[j, 0] - Rj * (w[j, 1] * n2 - w[j, 2] * n1))
-                    vr1 = (v[i, 1] - Ri * (w[i, 2] * n0 - w[i, 0] * n2)
-                           - v[j, 1] - Rj * (w[j, 2] * n0 - w[j, 0] * n2))
-                    vr2 = (v[i, 2] - Ri * (w[i, 0] * n1 - w[i, 1] * n0)
-                           - v[j, 2] - Rj * (w[j, 0] * n1 - w[j, 1] * n0))
-                    if not touch[k]:
-                        touch[k] = 1
-                        vn = vr0 * n0 + vr1 * n1 + vr2 * n2
-                        vt = math.sqrt(max(vr0 * vr0 + vr1 * vr1 + vr2 * vr2 - vn * vn, 0.0))
-                        for q in (i, j):
-                            cl = nlog[q]
-                            if cl < KL:
-                                log[q, cl, 0] = ts + h
-                                log[q, cl, 1] = nw
-                                log[q, cl, 2] = -vn
-                                log[q, cl, 3] = vt
-                                log[q, cl, 4] = 0.0
-                            nlog[q] = cl + 1
-                    ntouch[i] += 1
-                    ntouch[j] += 1
-                    wr0 = w[i, 0] - w[j, 0]
-                    wr1 = w[i, 1] - w[j, 1]
-                    wr2 = w[i, 2] - w[j, 2]
-                    # tangential torque with lever 1 (scaled per particle below), rolling apart
-                    f0, f1, f2, a0, a1, a2, fn = hertz_mindlin_inline(
-                        delta, n0, n1, n2, vr0, vr1, vr2, wr0, wr1, wr2, Rs, ms, Es, Gs,
-                        beta, mu_s, 0.0, clamp, h, spr[k], 1.0, I[i])
-                    if fn > peakF[i]:
-                        peakF[i] = fn
-                    if fn > peakF[j]:
-                        peakF[j] = fn
-                    F[i, 0] += f0
-                    F[i, 1] += f1
-                    F[i, 2] += f2
-                    F[j, 0] -= f0
-                    F[j, 1] -= f1
-                    F[j, 2] -= f2
-                    F[i, 3] += Ri * a0
-                    F[i, 4] += Ri * a1
-                    F[i, 5] += Ri * a2
-                    F[j, 3] += Rj * a0
-                    F[j, 4] += Rj * a1
-                    F[j, 5] += Rj * a2
-                    if mu_r > 0.0:
-                        # each particle's own inertia limits its rolling torque (as .pairs)
-                        M0, M1, M2 = rolling_torque(mu_r, Rs, fn, wr0, wr1, wr2, I[i], h)
-                        F[i, 3] -= M0
-                        F[i, 4] -= M1
-                        F[i, 5] -= M2
-                        M0, M1, M2 = rolling_torque(mu_r, Rs, fn, wr0, wr1, wr2, I[j], h)
-                        F[j, 3] += M0
-                        F[j, 4] += M1
-                        F[j, 5] += M2
-            for i in range(n):
-                if ntouch[i] > max_contacts:
-                    stats[0] = 1
-                    stats[1] = i
-                    stats[2] = ntouch[i]
-                    return
-            for i in range(n):
-                if not active[i] or nw == 0:
-                    continue
-                # the full wall contact (springs, impact log, exits) only where a wall touches
-                # or was touching: the gaps alone are cheap
-                near = False
-                for k in range(nw):
-                    if incont[i, k] != 0:
-                        near = True
-                        break
-                    if wt[k] == W_PLANE or wt[k] == W_OUTLET:
-                        gap = ((x[i, 0] - wp[k, 0]) * wp[k, 3] + (x[i, 1] - wp[k, 1]) * wp[k, 4]
-                               + (x[i, 2] - wp[k, 2]) * wp[k, 5] - R[i])
-                    else:
-                        gap = gap_of(wt, wp, k, tris, x[i, 0], x[i, 1], x[i, 2], R[i])
-                    if gap < 0.0:
-                        near = True
-                        break
-                if near:
-                    g0, g1, g2, u0, u1, u2, ex = wall_contacts(i, p, m[i], walls, rec, h,
-                                                               ts + h)
-                    if ex:
+                    ok, Re = flow_step_call(LAW, KIND, i, p, fl, h)
+                    if not ok:
+                        exit_id[i] = EXIT_FIELD
                         exit_t[i] = ts + h
-                        leave[i] = True
-                    F[i, 0] += g0
-                    F[i, 1] += g1
-                    F[i, 2] += g2
-                    F[i, 3] += u0
-                    F[i, 4] += u1
-                    F[i, 5] += u2
-            for i in range(n):
-                if not active[i]:
-                    continue
-                if leave[i]:
-                    active[i] = False
-                    leave[i] = False
-                    continue
-                for c in range(3):
-                    Fc[i, c] = F[i, c]
-                    Tc[i, c] = F[i, 3 + c]
-                    v[i, c] += 0.5 * h * Fc[i, c] / me[i]
-                    w[i, c] += 0.5 * h * Tc[i, c] / I[i]
-        if (step + 1) % record_every == 0:
-            r = (step + 1) // record_every
-            for i in range(n):
-                if active[i]:
+                        active[i] = False
+                    elif Re > re_max[i]:
+                        re_max[i] = Re
+                if needs_rebuild(x, x_built, active, skin):
+                    start_n, nbr_n = build_neighbour_list(x, d, active, skin)
+                    spr, touch = carry_pair_state(start, nbr, spr, touch, start_n, nbr_n)
+                    start, nbr = start_n, nbr_n
+                    x_built[:] = x
+                    stats[3] += 1
+                F[:] = 0.0
+                ntouch[:] = 0
+                for i in range(n):
+                    if not active[i]:
+                        continue
+                    Ri = R[i]
+                    for k in range(start[i], start[i + 1]):
+                        j = nbr[k]
+                        if not active[j]:
+                            touch[k] = 0
+                            continue
+                        dx0 = x[i, 0] - x[j, 0]
+                        dx1 = x[i, 1] - x[j, 1]
+                        dx2 = x[i, 2] - x[j, 2]
+                        dist2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
+                        Rj = R[j]
+                        rr = Ri + Rj
+                        if dist2 >= rr * rr or dist2 == 0.0:
+                            if touch[k]:
+                                touch[k] = 0
+                                spr[k, 0] = spr[k, 1] = spr[k, 2] = 0.0
+                            continue
+                        dist = math.sqrt(dist2)
+                        delta = rr - dist
+                        n0, n1, n2 = dx0 / dist, dx1 / dist, dx2 / dist    # from j to i
+                        Rs = Ri * Rj / rr
+                        ms = m[i] * m[j] / (m[i] + m[j])
+                        Es = 1.0 / (ce[i] + ce[j])
+                        Gs = 1.0 / (cg[i] + cg[j])
+                        # contact-point velocities: v_i + w_i x (-Ri n) - (v_j + w_j x (Rj n))
+                        vr0 = (v[i, 0] - Ri * (w[i, 1] * n2 - w[i, 2] * n1)
+                               - v[j, 0] - Rj * (w[j, 1] * n2 - w[j, 2] * n1))
+                        vr1 = (v[i, 1] - Ri * (w[i, 2] * n0 - w[i, 0] * n2)
+                               - v[j, 1] - Rj * (w[j, 2] * n0 - w[j, 0] * n2))
+                        vr2 = (v[i, 2] - Ri * (w[i, 0] * n1 - w[i, 1] * n0)
+                               - v[j, 2] - Rj * (w[j, 0] * n1 - w[j, 1] * n0))
+                        if not touch[k]:
+                            touch[k] = 1
+                            vn = vr0 * n0 + vr1 * n1 + vr2 * n2
+                            vt = math.sqrt(max(vr0 * vr0 + vr1 * vr1 + vr2 * vr2 - vn * vn, 0.0))
+                            for q in (i, j):
+                                cl = nlog[q]
+                                if cl < KL:
+                                    log[q, cl, 0] = ts + h
+                                    log[q, cl, 1] = nw
+                                    log[q, cl, 2] = -vn
+                                    log[q, cl, 3] = vt
+                                    log[q, cl, 4] = 0.0
+                                nlog[q] = cl + 1
+                        ntouch[i] += 1
+                        ntouch[j] += 1
+                        wr0 = w[i, 0] - w[j, 0]
+                        wr1 = w[i, 1] - w[j, 1]
+                        wr2 = w[i, 2] - w[j, 2]
+                        # tangential torque with lever 1 (scaled per particle below), rolling apart
+                        f0, f1, f2, a0, a1, a2, fn = hertz_mindlin_inline(
+                            delta, n0, n1, n2, vr0, vr1, vr2, wr0, wr1, wr2, Rs, ms, Es, Gs,
+                            beta, mu_s, 0.0, clamp, h, spr[k], 1.0, I[i])
+                        if fn > peakF[i]:
+                            peakF[i] = fn
+                        if fn > peakF[j]:
+                            peakF[j] = fn
+                        F[i, 0] += f0
+                        F[i, 1] += f1
+                        F[i, 2] += f2
+                        F[j, 0] -= f0
+                        F[j, 1] -= f1
+                        F[j, 2] -= f2
+                        F[i, 3] += Ri * a0
+                        F[i, 4] += Ri * a1
+                        F[i, 5] += Ri * a2
+                        F[j, 3] += Rj * a0
+                        F[j, 4] += Rj * a1
+                        F[j, 5] += Rj * a2
+                        if mu_r > 0.0:
+                            # each particle's own inertia limits its rolling torque (as .pairs)
+                            M0, M1, M2 = rolling_torque(mu_r, Rs, fn, wr0, wr1, wr2, I[i], h)
+                            F[i, 3] -= M0
+                            F[i, 4] -= M1
+                            F[i, 5] -= M2
+                            M0, M1, M2 = rolling_torque(mu_r, Rs, fn, wr0, wr1, wr2, I[j], h)
+                            F[j, 3] += M0
+                            F[j, 4] += M1
+                            F[j, 5] += M2
+                for i in range(n):
+                    if ntouch[i] > max_contacts:
+                        stats[0] = 1
+                        stats[1] = i
+                        stats[2] = ntouch[i]
+                        return
+                for i in range(n):
+                    if not active[i] or nw == 0:
+                        continue
+                    # the full wall contact (springs, impact log, exits) only where a wall touches
+                    # or was touching: the gaps alone are cheap
+                    near = False
+                    for k in range(nw):
+                        if incont[i, k] != 0:
+                            near = True
+                            break
+                        if wt[k] == W_PLANE or wt[k] == W_OUTLET:
+                            gap = ((x[i, 0] - wp[k, 0]) * wp[k, 3] + (x[i, 1] - wp[k, 1]) * wp[k, 4]
+                                   + (x[i, 2] - wp[k, 2]) * wp[k, 5] - R[i])
+                        else:
+                            gap = gap_of(wt, wp, k, tris, x[i, 0], x[i, 1], x[i, 2], R[i])
+                        if gap < 0.0:
+                            near = True
+                            break
+                    if near:
+                        g0, g1, g2, u0, u1, u2, ex = wall_contacts(i, p, m[i], walls, rec, h,
+                                                                   ts + h)
+                        if ex:
+                            exit_t[i] = ts + h
+                            leave[i] = True
+                        F[i, 0] += g0
+                        F[i, 1] += g1
+                        F[i, 2] += g2
+                        F[i, 3] += u0
+                        F[i, 4] += u1
+                        F[i, 5] += u2
+                for i in range(n):
+                    if not active[i]:
+                        continue
+                    if leave[i]:
+                        active[i] = False
+                        leave[i] = False
+                        continue
                     for c in range(3):
-                        rec_x[r, i, c] = x[i, c]
-                        rec_v[r, i, c] = v[i, c]
+                        Fc[i, c] = F[i, c]
+                        Tc[i, c] = F[i, 3 + c]
+                        v[i, c] += 0.5 * h * Fc[i, c] / me[i]
+                        w[i, c] += 0.5 * h * Tc[i, c] / I[i]
+            if (step + 1) % record_every == 0:
+                r = (step + 1) // record_every
+                for i in range(n):
+                    if active[i]:
+                        for c in range(3):
+                            rec_x[r, i, c] = x[i, c]
+                            rec_v[r, i, c] = v[i, c]
+
+    return track_verlet_pairs
+
+
+_verlet_pairs = variant_cache(_make_verlet_pairs)
 
 
 def verlet_pair_driver(law, kind, ballistic):
@@ -234,4 +243,4 @@ def verlet_pair_driver(law, kind, ballistic):
     ``ballistic`` (no fluid): a callable ``(particles, flow, walls, stepping, records, ppm, skin,
     max_contacts, stats)`` (:mod:`.state` tuples, pair coefficients, skin [m], the touching-contact
     limit, the (4,) int64 status array)."""
-    return functools.partial(track_verlet_pairs, int(law), int(kind), bool(ballistic))
+    return functools.partial(_verlet_pairs(law, kind), bool(ballistic))

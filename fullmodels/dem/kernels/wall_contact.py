@@ -7,7 +7,7 @@ velocity. The wall rows ``wp`` are built by the ``params()`` of :mod:`fullmodels
 """
 import math
 
-from .common import W_CYLINDER, W_OUTLET, W_PLANE, jit, jit_call
+from .common import W_CYLINDER, W_OUTLET, W_PLANE, jit_call, jit_inline
 from .hertz_mindlin import hertz_mindlin
 
 
@@ -108,14 +108,20 @@ def wall_gap(wt, wp, tris, x0, x1, x2, R):
     return -R, 1.0, 0.0, 0.0, z, z, z, z, z, z
 
 
-@jit_call
+@jit_inline
+def plane_gap(wp, k, x0, x1, x2, R):
+    """Gap of plane wall or outlet k, read in place (no row view)."""
+    return ((x0 - wp[k, 0]) * wp[k, 3] + (x1 - wp[k, 1]) * wp[k, 4]
+            + (x2 - wp[k, 2]) * wp[k, 5] - R)
+
+
+@jit_inline
 def gap_of(wt, wp, k, tris, x0, x1, x2, R):
-    """Gap of wall k only (as :func:`wall_gap`), planes and outlets inline and read in place
-    (no row view): the per-step reach tests."""
+    """Gap of wall k only (as :func:`wall_gap`), planes and outlets inline: the per-step reach
+    tests."""
     t = wt[k]
     if t == W_PLANE or t == W_OUTLET:
-        return ((x0 - wp[k, 0]) * wp[k, 3] + (x1 - wp[k, 1]) * wp[k, 4]
-                + (x2 - wp[k, 2]) * wp[k, 5] - R)
+        return plane_gap(wp, k, x0, x1, x2, R)
     return wall_gap(t, wp[k], tris, x0, x1, x2, R)[0]
 
 
