@@ -476,6 +476,8 @@ def _init_worker(parent):
 def _kill_pool(pool):
     """Terminate the pool's worker processes now (points in flight are lost, by design)."""
     procs = list(getattr(pool, "_processes", {}).values())
+    # before shutdown(), which drops the pool's reference to it
+    manager = getattr(pool, "_executor_manager_thread", None)
     for proc in procs:
         try:
             proc.kill()
@@ -486,7 +488,6 @@ def _kill_pool(pool):
         proc.join(timeout=5)
     # let the executor's manager thread notice the dead workers and close its queues (else the
     # multiprocessing resource tracker may report leaked semaphores on stderr at exit)
-    manager = getattr(pool, "_executor_manager_thread", None)
     if manager is not None:
         manager.join(timeout=5)
         # At exit CPython 3.11 wakes every executor's manager thread through a pipe that the
