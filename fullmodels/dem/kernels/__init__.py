@@ -11,10 +11,12 @@ One concern per module:
   :mod:`.pairs` (particle–particle contacts, cell list rebuilt every sub-step) and
   :mod:`.verlet_pairs` (the same with the Verlet list of :mod:`.neighbours`, each pair once).
 
-``general_driver(law_id, kind_id)``, ``free_kernel(law_id, kind_id, nwalls)`` and
-``pair_driver(law_id, kind_id)`` return the driver for a drag law and field kind, a callable on the
-:mod:`.state` tuples. The vectorised one is specialised to its (law, kind, wall count), built on
-first use and cached on disk per variant.
+``general_driver(law_id, kind_id, parallel, solid_walls)``,
+``free_kernel(law_id, kind_id, nwalls, parallel)``, ``pair_driver(law_id, kind_id)`` and
+``verlet_pair_driver(law_id, kind_id, ballistic)`` return the driver for a drag law and field
+kind, a callable on the :mod:`.state` tuples. Each is a variant specialised to its law and kind
+(and the vectorised one to its wall count), built on first use and cached on disk per variant,
+so a run compiles only the functions of its law and field (:mod:`.common`).
 """
 from .common import EXIT_FIELD, EXIT_NONE, NEEDS_GRAD, W_OUTLET, W_PLANE  # noqa: F401
 from .flow_field import field_eval_many  # noqa: F401
