@@ -96,8 +96,9 @@ def smoluchowski_case(level):
         out.append(result(f"ek-smoluchowski ratio U(zw=-3zp)/U(zw=0) lambda={lam}", params,
                           ratio_by_mesh[-1], 4.0, IDENTITY_TOL, SOURCE_SLIP, details))
         # U(zw = zp) = 0: the residual velocity relative to U(zw = 0), compared with 0 on an absolute scale
-        res = result(f"ek-smoluchowski U(zw=zp)/U(zw=0) lambda={lam}", params, 1.0 + same_by_mesh[-1] / f_by_mesh[-1],
-                     1.0, IDENTITY_TOL, SOURCE_SLIP + " (reported as 1 + U(zw=zp)/U(zw=0))", details)
+        # reported as 1 + U(zw=zp)/U(zw=0), and named so (one source for the case's row)
+        res = result(f"ek-smoluchowski 1 + U(zw=zp)/U(zw=0) lambda={lam}", params,
+                     1.0 + same_by_mesh[-1] / f_by_mesh[-1], 1.0, IDENTITY_TOL, SOURCE_SLIP, details)
         out.append(res)
         if len(f_by_mesh) > 1:
             # wall factor converged under refinement: the last two meshes agree within 1e-4
