@@ -4,10 +4,11 @@ dispatch over a registry generated from it (drag laws, field kinds).
 Dispatch (:func:`registry_select`, built from the registry, so a new drag law or field kind needs
 no edit here): ``select(k, args)`` = ``functions[k](*args)``.
 
-- The drivers make the drag law and field kind compile-time constants (``numba.literally`` in
-  the general and pair drivers; closure constants in the vectorised one). ``select`` then
-  resolves to the one registry function while numba types the call, and only that function is
-  compiled and inlined: a run compiles only the law and field it uses.
+- Every driver is a closure variant per (drag law, field kind) (:func:`variant_cache`), so the
+  law and kind reach its callees as compile-time constants. ``select`` then resolves to the one
+  registry function while numba types the call, and only that function is compiled and
+  inlined: a run compiles only the law and field it uses. (``numba.literally`` would not do:
+  numba compiles the callees for the non-literal types before it retries with literals.)
 - With a run-time ``k`` (the tests' vector entry points) it is a chain of compiled, not inlined,
   ``if k == K`` links (:func:`registry_dispatch` with ``inline=False``).
 
@@ -30,6 +31,19 @@ jit_inline = numba.njit(cache=True, inline="always", fastmath=FASTMATH)
 # compiled functions called only from other kernels: no CPython or C wrapper to build (about a
 # quarter of a small function's compile time), so they cannot be called from Python
 jit_call = numba.njit(cache=True, fastmath=FASTMATH, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+
+
+
+@jit_inline
+def record_state(rec_x, rec_v, r, x, v, active, i0, i1):
+    """Record r of the positions and velocities of the active particles i0..i1-1 (the drivers'
+    trajectory output)."""
+    for i in range(i0, i1):
+        if active[i]:
+            for c in range(3):
+                rec_x[r, i, c] = x[i, c]
+                rec_v[r, i, c] = v[i, c]
+
 
 # force flags (bit set), from the force registry
 F_PRESSURE = _forces.FORCES["pressure-gradient"].flag

@@ -224,8 +224,8 @@ def flow_rates(law, kind, fl, x0, x1, x2, v0, v1, v2, w0, w1, w2, d, rho_p):
 def flow_step(law, kind, i, p, fl, h):
     """Exponential (OpenFOAM 'analytical') or exponential-midpoint flow step of length h of
     particle i of ``p`` (:class:`.state.Particles`) in ``fl``: (ok, Re); ok False if it left the
-    field. (Inlined into :func:`.general.flow_step_call`, the one compiled copy per law and
-    field kind that every driver calls.)"""
+    field. A compiled call, one copy per drag law and field kind (the drivers pass both as
+    compile-time constants), that every driver calls."""
     x, v, w = p.x, p.v, p.w
     d, rho_p = p.d[i], p.rho[i]
     e0, e1, e2 = x[i, 0], x[i, 1], x[i, 2]

@@ -17,19 +17,11 @@ import math
 
 import numba
 
-from .common import EXIT_FIELD, F_VMASS, FASTMATH, W_OUTLET, jit_call, variant_cache
+from .common import EXIT_FIELD, F_VMASS, FASTMATH, W_OUTLET, jit_call, record_state, variant_cache
 from .flow_step import flow_step
 from .wall_contact import gap_of, plane_gap, wall_contacts
 
 BLOCK = 64   # particles advanced together step by step: independent work hides exp/pow latency
-
-
-@jit_call
-def flow_step_call(law, kind, i, p, fl, h):
-    """:func:`.flow_step.flow_step`, compiled once per drag law and field kind (the drivers pass
-    both as compile-time constants) and called by every driver: one copy of the flow step's
-    inlined code to compile, not one per call site."""
-    return flow_step(law, kind, i, p, fl, h)
 
 
 @jit_call
@@ -48,7 +40,7 @@ def substeps(law, kind, i, ns, h, t, p, fl, walls, rec, m, me, I):
         w[i, 0] += 0.5 * h * Tc[i, 0] / I
         w[i, 1] += 0.5 * h * Tc[i, 1] / I
         w[i, 2] += 0.5 * h * Tc[i, 2] / I
-        ok, Re = flow_step_call(law, kind, i, p, fl, h)
+        ok, Re = flow_step(law, kind, i, p, fl, h)
         if not ok:
             exit_id[i] = EXIT_FIELD
             exit_t[i] = ts + h
@@ -106,7 +98,7 @@ def advance_block(law, kind, i0, i1, solid, p, fl, walls, st, rec):
                 xs0, xs1, xs2 = x[i, 0], x[i, 1], x[i, 2]
                 vs0, vs1, vs2 = v[i, 0], v[i, 1], v[i, 2]
                 ws0, ws1, ws2 = w[i, 0], w[i, 1], w[i, 2]
-                ok, Re = flow_step_call(law, kind, i, p, fl, dt)
+                ok, Re = flow_step(law, kind, i, p, fl, dt)
                 ex = -1
                 if ok:
                     x0, x1, x2 = x[i, 0], x[i, 1], x[i, 2]
@@ -151,12 +143,7 @@ def advance_block(law, kind, i0, i1, solid, p, fl, walls, st, rec):
         cnt += 1
         if cnt == record_every:
             cnt = 0
-            r = (step + 1) // record_every
-            for i in range(i0, i1):
-                if active[i]:
-                    for c in range(3):
-                        rec_x[r, i, c] = x[i, c]
-                        rec_v[r, i, c] = v[i, c]
+            record_state(rec_x, rec_v, (step + 1) // record_every, x, v, active, i0, i1)
 
 
 def _make_launcher(LAW, KIND, PARALLEL):

@@ -7,8 +7,8 @@ import math
 import numba
 import numpy as np
 
-from .common import EXIT_FIELD, F_VMASS, variant_cache
-from .general import flow_step_call
+from .common import EXIT_FIELD, F_VMASS, record_state, variant_cache
+from .flow_step import flow_step
 from .pair_contact import build_cells, pair_force
 from .wall_contact import wall_contacts
 
@@ -46,7 +46,7 @@ def _make_pairs(LAW, KIND):
                     for c in range(3):
                         v[i, c] += 0.5 * h * Fc[i, c] / me
                         w[i, c] += 0.5 * h * Tc[i, c] / I
-                    ok, Re = flow_step_call(LAW, KIND, i, p, fl, h)
+                    ok, Re = flow_step(LAW, KIND, i, p, fl, h)
                     nsubsteps[i] += 1
                     if not ok:
                         exit_id[i] = EXIT_FIELD
@@ -96,12 +96,7 @@ def _make_pairs(LAW, KIND):
                         active[i] = False
                         leave[i] = False
             if (step + 1) % record_every == 0:
-                r = (step + 1) // record_every
-                for i in range(n):
-                    if active[i]:
-                        for c in range(3):
-                            rec_x[r, i, c] = x[i, c]
-                            rec_v[r, i, c] = v[i, c]
+                record_state(rec_x, rec_v, (step + 1) // record_every, x, v, active, 0, n)
 
     return track_pairs
 

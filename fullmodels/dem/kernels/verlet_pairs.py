@@ -17,8 +17,9 @@ import math
 import numba
 import numpy as np
 
-from .common import EXIT_FIELD, F_GRAVITY, F_VMASS, FASTMATH, W_OUTLET, W_PLANE, variant_cache
-from .general import flow_step_call
+from .common import (EXIT_FIELD, F_GRAVITY, F_VMASS, FASTMATH, W_OUTLET, W_PLANE, record_state,
+                     variant_cache)
+from .flow_step import flow_step
 from .hertz_mindlin import hertz_mindlin_inline, rolling_torque
 from .neighbours import build_neighbour_list, carry_pair_state, needs_rebuild
 from .wall_contact import gap_of, wall_contacts
@@ -79,7 +80,7 @@ def _make_verlet_pairs(LAW, KIND):
                             x[i, c] += h * (v[i, c] + 0.5 * h * gb[c])
                             v[i, c] += h * gb[c]
                         continue
-                    ok, Re = flow_step_call(LAW, KIND, i, p, fl, h)
+                    ok, Re = flow_step(LAW, KIND, i, p, fl, h)
                     if not ok:
                         exit_id[i] = EXIT_FIELD
                         exit_t[i] = ts + h
@@ -225,12 +226,7 @@ def _make_verlet_pairs(LAW, KIND):
                         v[i, c] += 0.5 * h * Fc[i, c] / me[i]
                         w[i, c] += 0.5 * h * Tc[i, c] / I[i]
             if (step + 1) % record_every == 0:
-                r = (step + 1) // record_every
-                for i in range(n):
-                    if active[i]:
-                        for c in range(3):
-                            rec_x[r, i, c] = x[i, c]
-                            rec_v[r, i, c] = v[i, c]
+                record_state(rec_x, rec_v, (step + 1) // record_every, x, v, active, 0, n)
 
     return track_verlet_pairs
 
