@@ -330,7 +330,7 @@ _vectorised = variant_cache(_make_free_kernel)
 def free_kernel(law, kind, nwalls=0, parallel=True):
     """The vectorised driver specialised to drag law id ``law``, field kind ``kind`` and the number
     ``nwalls`` (<= MAX_FREE_WALLS) of plane walls and outlets, built on first use, compiled once
-    and cached on disk per triple. It covers runs with at most MAX_FREE_WALLS walls, all planes
+    and cached on disk per (law, kind, wall count, parallel). It covers runs with at most MAX_FREE_WALLS walls, all planes
     or outlets, with only drag, gravity and buoyancy (no force that needs the velocity gradient),
     in an inertial frame, with the ``analytic`` scheme; the general driver handles
     everything else. ``parallel=False``: the blocks of FREE_BLOCK particles one after the other
