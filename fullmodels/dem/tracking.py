@@ -365,7 +365,7 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
         run = K.pair_driver(law.law_id, kind)
     else:
         # no fluid: the exact free flight replaces the (then trivial) flow step
-        run = K.verlet_pair_driver(law.law_id, kind, no_fluid and not np.any(Om != 0.0))
+        run = K.verlet_pair_driver(law.law_id, kind, no_fluid and not np.any(Om != 0.0), nw > 0)
     old = numba.get_num_threads()
     if threads is not None:
         numba.set_num_threads(int(threads))

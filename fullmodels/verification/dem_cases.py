@@ -68,7 +68,7 @@ def hertz_pair(level):
                            density=glass.rho, velocity=[[10, 0, 0], [-10, 0, 0]], material=glass)
     dtc = frac * C.rayleigh_time_step(R, glass)
     n = int(math.ceil(150e-6 / dtc))
-    res = T.track(F.Uniform(), T.Fluid(0.0, 1e-20), p, forces=(), dt=dtc, t_end=n * dtc,
+    res = T.track(None, T.VACUUM, p, forces=(), dt=dtc, t_end=n * dtc,
                   contact_fraction=frac, particle_contacts=C.ParticleContact(1.0, 0.0, 0.0))
     gap = res.positions[:, 1, 0] - res.positions[:, 0, 0] - 2 * R
     computed = {"delta_max": float(-gap.min()), "F_max": float(res.peak_force.max()),

@@ -13,7 +13,7 @@ One concern per module:
 
 ``general_driver(law_id, kind_id, parallel, solid_walls)``,
 ``free_kernel(law_id, kind_id, nwalls, parallel)``, ``pair_driver(law_id, kind_id)`` and
-``verlet_pair_driver(law_id, kind_id, ballistic)`` return the driver for a drag law and field
+``verlet_pair_driver(law_id, kind_id, ballistic, walls)`` return the driver for a drag law and field
 kind, a callable on the :mod:`.state` tuples. Each is a variant specialised to its law and kind
 (and the vectorised one to its wall count), built on first use and cached on disk per variant,
 so a run compiles only the functions of its law and field (:mod:`.common`).

@@ -11,7 +11,7 @@ import numba
 import numpy as np
 
 from .. import fields as _fields
-from .common import jit, jit_call, jit_inline, registry_dispatch, registry_select
+from .common import jit, jit_call, jit_inline, registry_select
 
 _KINDS = tuple(_fields.FIELD_KINDS.values())
 _EVAL = tuple((jit_inline if getattr(cls, "kernel_inline", True) else jit)(cls.kernel)
@@ -27,9 +27,9 @@ def _first_four(evaluate):
     return velocity
 
 
-_velocity_dispatch = registry_dispatch(
+_velocity_select = registry_select(
     (jit_inline(cls.kernel_velocity) if hasattr(cls, "kernel_velocity") else _first_four(ev)
-     for cls, ev in zip(_KINDS, _EVAL)), 5)
+     for cls, ev in zip(_KINDS, _EVAL)), 5, "field_velocity_select")
 
 
 @jit_call
@@ -41,8 +41,10 @@ def field_eval(kind, fp, grid, x0, x1, x2):
 
 @jit_inline
 def field_velocity(kind, fp, grid, x0, x1, x2):
-    """(ok, u0, u1, u2) of field kind ``kind`` at one point, branch-free where the kind allows."""
-    return _velocity_dispatch(kind, (fp, grid, x0, x1, x2))
+    """(ok, u0, u1, u2) of field kind ``kind`` at one point, branch-free where the kind allows
+    (the vectorised driver passes ``kind`` as a compile-time constant, so only that kind's kernel
+    is inlined: :func:`.common.registry_select`)."""
+    return _velocity_select(kind, (fp, grid, x0, x1, x2))
 
 
 @jit

@@ -48,7 +48,8 @@ def build_neighbour_list(x, d, active, skin):
                             if m == cap:
                                 cap *= 2
                                 grown = np.empty(cap, np.int64)
-                                grown[:m] = nbr[:m]
+                                for q2 in range(m):   # (no slice-assignment error path)
+                                    grown[q2] = nbr[q2]
                                 nbr = grown
                             nbr[m] = j
                             m += 1

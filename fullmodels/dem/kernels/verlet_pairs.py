@@ -11,7 +11,6 @@ results independent of the thread count).
 The touching contacts of each particle are counted every sub-step; more than ``max_contacts`` stops
 the run with ``status = (1, particle, count)`` (the caller raises): no contact is ever dropped.
 """
-import functools
 import math
 
 import numba
@@ -25,16 +24,17 @@ from .neighbours import build_neighbour_list, carry_pair_state, needs_rebuild
 from .wall_contact import gap_of, wall_contacts
 
 
-def _make_verlet_pairs(LAW, KIND):
+def _make_verlet_pairs(LAW, KIND, BALLISTIC, WALLS):
     """The Verlet-list pair driver for drag law ``LAW`` and field kind ``KIND`` (closure
-    constants: only their functions are compiled, :func:`.common.registry_select`)."""
+    constants: only their functions are compiled, :func:`.common.registry_select`).
+    ``BALLISTIC`` 1 (no fluid): the flow step is the exact free flight under gravity,
+    x += h v + h^2 g / 2, v += h g, and no flow step is compiled; ``WALLS`` 0: no wall, and no
+    wall-contact code is compiled (numba prunes the branches on these constants)."""
 
     @numba.njit(cache=True, fastmath=FASTMATH)
-    def track_verlet_pairs(ballistic, p, fl, walls, st, rec, ppm, skin, max_contacts,
-                           stats):
-        """``ballistic`` (no fluid): the flow step is the exact free flight under gravity,
-        x += h v + h^2 g / 2, v += h g. ``stats`` (4,) int64 out: status (0 ok, 1 too many
-        contacts), particle, its touching contacts, number of list builds."""
+    def track_verlet_pairs(p, fl, walls, st, rec, ppm, skin, max_contacts, stats):
+        """``stats`` (4,) int64 out: status (0 ok, 1 too many contacts), particle, its touching
+        contacts, number of list builds."""
         x, v, w, d, rho_p, Ep, nup, active = p
         flags, cvm, rho_f = fl.flags, fl.cvm, fl.rho_f
         wt, wp, tris, clamp = walls.wt, walls.wp, walls.tris, walls.clamp
@@ -75,23 +75,25 @@ def _make_verlet_pairs(LAW, KIND):
                         v[i, c] += 0.5 * h * Fc[i, c] / me[i]
                         w[i, c] += 0.5 * h * Tc[i, c] / I[i]
                     nsubsteps[i] += 1
-                    if ballistic:
+                    if BALLISTIC > 0:
                         for c in range(3):
                             x[i, c] += h * (v[i, c] + 0.5 * h * gb[c])
                             v[i, c] += h * gb[c]
-                        continue
-                    ok, Re = flow_step(LAW, KIND, i, p, fl, h)
-                    if not ok:
-                        exit_id[i] = EXIT_FIELD
-                        exit_t[i] = ts + h
-                        active[i] = False
-                    elif Re > re_max[i]:
-                        re_max[i] = Re
+                    else:
+                        ok, Re = flow_step(LAW, KIND, i, p, fl, h)
+                        if not ok:
+                            exit_id[i] = EXIT_FIELD
+                            exit_t[i] = ts + h
+                            active[i] = False
+                        elif Re > re_max[i]:
+                            re_max[i] = Re
                 if needs_rebuild(x, x_built, active, skin):
                     start_n, nbr_n = build_neighbour_list(x, d, active, skin)
                     spr, touch = carry_pair_state(start, nbr, spr, touch, start_n, nbr_n)
                     start, nbr = start_n, nbr_n
-                    x_built[:] = x
+                    for i in range(n):     # (a loop: no slice-assignment error path to compile)
+                        for c in range(3):
+                            x_built[i, c] = x[i, c]
                     stats[3] += 1
                 F[:] = 0.0
                 ntouch[:] = 0
@@ -183,36 +185,38 @@ def _make_verlet_pairs(LAW, KIND):
                         stats[1] = i
                         stats[2] = ntouch[i]
                         return
-                for i in range(n):
-                    if not active[i] or nw == 0:
-                        continue
-                    # the full wall contact (springs, impact log, exits) only where a wall touches
-                    # or was touching: the gaps alone are cheap
-                    near = False
-                    for k in range(nw):
-                        if incont[i, k] != 0:
-                            near = True
-                            break
-                        if wt[k] == W_PLANE or wt[k] == W_OUTLET:
-                            gap = ((x[i, 0] - wp[k, 0]) * wp[k, 3] + (x[i, 1] - wp[k, 1]) * wp[k, 4]
-                                   + (x[i, 2] - wp[k, 2]) * wp[k, 5] - R[i])
-                        else:
-                            gap = gap_of(wt, wp, k, tris, x[i, 0], x[i, 1], x[i, 2], R[i])
-                        if gap < 0.0:
-                            near = True
-                            break
-                    if near:
-                        g0, g1, g2, u0, u1, u2, ex = wall_contacts(i, p, m[i], walls, rec, h,
-                                                                   ts + h)
-                        if ex:
-                            exit_t[i] = ts + h
-                            leave[i] = True
-                        F[i, 0] += g0
-                        F[i, 1] += g1
-                        F[i, 2] += g2
-                        F[i, 3] += u0
-                        F[i, 4] += u1
-                        F[i, 5] += u2
+                if WALLS > 0:
+                    for i in range(n):
+                        if not active[i] or nw == 0:
+                            continue
+                        # the full wall contact (springs, impact log, exits) only where a wall
+                        # touches or was touching: the gaps alone are cheap
+                        near = False
+                        for k in range(nw):
+                            if incont[i, k] != 0:
+                                near = True
+                                break
+                            if wt[k] == W_PLANE or wt[k] == W_OUTLET:
+                                gap = ((x[i, 0] - wp[k, 0]) * wp[k, 3]
+                                       + (x[i, 1] - wp[k, 1]) * wp[k, 4]
+                                       + (x[i, 2] - wp[k, 2]) * wp[k, 5] - R[i])
+                            else:
+                                gap = gap_of(wt, wp, k, tris, x[i, 0], x[i, 1], x[i, 2], R[i])
+                            if gap < 0.0:
+                                near = True
+                                break
+                        if near:
+                            g0, g1, g2, u0, u1, u2, ex = wall_contacts(i, p, m[i], walls, rec, h,
+                                                                       ts + h)
+                            if ex:
+                                exit_t[i] = ts + h
+                                leave[i] = True
+                            F[i, 0] += g0
+                            F[i, 1] += g1
+                            F[i, 2] += g2
+                            F[i, 3] += u0
+                            F[i, 4] += u1
+                            F[i, 5] += u2
                 for i in range(n):
                     if not active[i]:
                         continue
@@ -234,9 +238,11 @@ def _make_verlet_pairs(LAW, KIND):
 _verlet_pairs = variant_cache(_make_verlet_pairs)
 
 
-def verlet_pair_driver(law, kind, ballistic):
-    """The Verlet-list pair driver for drag law id ``law``, field kind id ``kind`` and
-    ``ballistic`` (no fluid): a callable ``(particles, flow, walls, stepping, records, ppm, skin,
-    max_contacts, stats)`` (:mod:`.state` tuples, pair coefficients, skin [m], the touching-contact
-    limit, the (4,) int64 status array)."""
-    return functools.partial(_verlet_pairs(law, kind), bool(ballistic))
+def verlet_pair_driver(law, kind, ballistic, walls=True):
+    """The Verlet-list pair driver for drag law id ``law``, field kind id ``kind``, ``ballistic``
+    (no fluid: law and kind unused) and ``walls`` (any wall or outlet): a callable ``(particles,
+    flow, walls, stepping, records, ppm, skin, max_contacts, stats)`` (:mod:`.state` tuples, pair
+    coefficients, skin [m], the touching-contact limit, the (4,) int64 status array)."""
+    if ballistic:
+        law = kind = 0      # one variant for every law and field: they are not used
+    return _verlet_pairs(law, kind, bool(ballistic), bool(walls))
