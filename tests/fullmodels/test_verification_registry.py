@@ -2,15 +2,17 @@
 this test: a new case is tested without editing a list).
 
 Each case compares a computed number with a reference from outside the code (analytic solution or
-published value, named in its ``source``) within its stated tolerance; see
-``partrom verify --markdown``. The fast level of each case takes at most ~10 s on an idle 2-core
+published value, named in its ``source``) within its stated tolerance, and its row in the README's
+Validation table is what ``partrom verify --markdown`` prints. The model test folders add checks
+of their own cases' details (not a second run of the case). The fast level of each case takes at most ~10 s on an idle 2-core
 machine (measured with ``pytest --durations=0`` on this file, docs/architecture.md).
 """
 import math
 
 import pytest
 
-from fullmodels.verification import LEVELS, load_cases, run_cases
+from fullmodels.verification import LEVELS, combine, load_cases, run_cases
+from readme_table import check_readme_row
 
 CASES = sorted(load_cases())
 
@@ -24,7 +26,10 @@ def test_registry_is_not_empty_and_names_are_unique():
 def test_case_passes_at_the_fast_level(name):
     # reuse=True: a case another test of this session already ran is not computed twice
     results = run_cases([name], "fast", reuse=True)
-    assert results, f"{name} returned no result"
+    assert results and all(r.name == name or r.name.startswith(name + " ") for r in results)
+    row = combine(name, results)                     # what `verify` prints, under the case name
+    assert row.name == name and row.passed
+    check_readme_row(row)                            # the README's Validation row is current
     for r in results:
         assert r.source and r.tolerance > 0
         assert math.isfinite(r.rel_error) and r.rel_error <= r.tolerance, \

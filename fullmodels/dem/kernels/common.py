@@ -24,14 +24,16 @@ from numba.extending import overload
 from .. import forces as _forces
 
 # fast-math without 'nnan'/'ninf' (NaN/inf tests must survive): reassociation, contraction (FMA),
-# reciprocal and approximate-function flags
+# reciprocal and approximate-function flags. error_model="numpy": a division by zero gives inf or
+# NaN as in numpy instead of a compiled test and ZeroDivisionError path at every division (inputs
+# are checked in Python before a kernel runs; about 2 s of a driver's first compilation).
 FASTMATH = {"reassoc", "contract", "arcp", "afn"}
-jit = numba.njit(cache=True, fastmath=FASTMATH)
-jit_inline = numba.njit(cache=True, inline="always", fastmath=FASTMATH)
+jit = numba.njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+jit_inline = numba.njit(cache=True, inline="always", fastmath=FASTMATH, error_model="numpy")
 # compiled functions called only from other kernels: no CPython or C wrapper to build (about a
 # quarter of a small function's compile time), so they cannot be called from Python
-jit_call = numba.njit(cache=True, fastmath=FASTMATH, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-
+jit_call = numba.njit(cache=True, fastmath=FASTMATH, no_cpython_wrapper=True,
+                      no_cfunc_wrapper=True, error_model="numpy")
 
 
 @jit_inline
@@ -71,7 +73,8 @@ def registry_dispatch(functions, arity, inline=True):
     functions = tuple(functions)
     apply = _APPLY[arity]
     decorate = (numba.njit(inline="always") if inline
-                else numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True))
+                else numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True,
+                                error_model="numpy"))
 
     def link(k0):
         head = apply(functions[k0])

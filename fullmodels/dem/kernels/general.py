@@ -153,7 +153,7 @@ def _make_launcher(LAW, KIND, PARALLEL):
     other (a run of one block, or one thread, needs no parallel region, whose compilation costs
     more than the rest of the driver)."""
 
-    @numba.njit(cache=True, parallel=bool(PARALLEL), fastmath=FASTMATH)
+    @numba.njit(cache=True, parallel=bool(PARALLEL), fastmath=FASTMATH, error_model="numpy")
     def track_independent(solid, p, fl, walls, st, rec):
         """Advance every active particle ``st.nsteps`` flow steps of ``st.dt`` (each particle
         alone: walls only, no particle pairs). Sub-steps ``dt/nsub[i]`` when within reach of a

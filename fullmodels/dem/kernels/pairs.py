@@ -17,7 +17,7 @@ def _make_pairs(LAW, KIND):
     """The cell-list pair driver for drag law ``LAW`` and field kind ``KIND`` (closure constants:
     only their functions are compiled, :func:`.common.registry_select`)."""
 
-    @numba.njit(cache=True, parallel=True)
+    @numba.njit(cache=True, parallel=True, error_model="numpy")
     def track_pairs(p, fl, walls, st, rec, pc):
         """Every particle takes ``max(st.nsub)`` velocity-Verlet sub-steps per flow step; the cell
         list is rebuilt every sub-step."""

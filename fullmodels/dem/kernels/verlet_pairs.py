@@ -31,7 +31,7 @@ def _make_verlet_pairs(LAW, KIND, BALLISTIC, WALLS):
     x += h v + h^2 g / 2, v += h g, and no flow step is compiled; ``WALLS`` 0: no wall, and no
     wall-contact code is compiled (numba prunes the branches on these constants)."""
 
-    @numba.njit(cache=True, fastmath=FASTMATH)
+    @numba.njit(cache=True, fastmath=FASTMATH, error_model="numpy")
     def track_verlet_pairs(p, fl, walls, st, rec, ppm, skin, max_contacts, stats):
         """``stats`` (4,) int64 out: status (0 ok, 1 too many contacts), particle, its touching
         contacts, number of list builds."""

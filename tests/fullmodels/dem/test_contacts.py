@@ -179,6 +179,8 @@ def test_cylinder_inside_and_rotating():
     assert res.final.v[0, 1] > 0.05 and res.n_impacts[0] == 1
 
 
+# validation step: a reference comparison that compiles a kernel variant of its own
+@pytest.mark.validation
 def test_outlet_exit_and_residence_time():
     # settling particle crosses an outlet plane at z = -h: exit time from the exact Stokes solution
     from fullmodels.dem.tracking import WATER
@@ -208,6 +210,9 @@ def _pair(mat, R, v, e, fraction=0.05, t_contact=150e-6, offset=(0.0, 0.0)):
     return res, dtc
 
 
+# validation step (the pair driver's variant compiles ~15 s; the dem-hertz-pair case of the
+# default suite checks the same contact at the fast level)
+@pytest.mark.validation
 def test_particle_pair_chung_ooi_test1():
     # Chung & Ooi (2011) test 1: glass spheres R = 10 mm, E = 48 GPa, nu = 0.2, rho = 2800 at
     # +-10 m/s; Hertz: delta_max = 274.1 um, F_max = 10.70 kN, t_c = 40.34 us (notes section 3).
@@ -223,6 +228,9 @@ def test_particle_pair_chung_ooi_test1():
         "wall"] == "particle"
 
 
+# validation step (the pair driver's variant compiles ~15 s; the dem-hertz-pair case of the
+# default suite checks the same contact at the fast level)
+@pytest.mark.validation
 def test_particle_pair_restitution_clamped():
     # Shi et al. (2025) particle-particle e = 0.45 (rubber, G = 21.3 MPa): clamped model gives back the
     # e of the dimensionless clamped impact (restitution_obtained), not 0.45

@@ -183,6 +183,7 @@ def test_left_field_exit():
     f = fields.Gridded.sample(fields.Uniform((1.0, 0, 0)), (0, 0, 0), (0.1, 0.1, 0.1), (3, 3, 3))
     p = Particles.create([[0.05, 0.05, 0.05]], diameter=100e-6, density=1000.0,
                          velocity=(1.0, 0, 0))
-    res = track(f, WATER, p, forces=(), dt=1e-3, t_end=0.2)
+    # no slip, so no drag whatever the law: Schiller-Naumann's variant is compiled for other tests
+    res = track(f, WATER, p, forces=(), dt=1e-3, t_end=0.2, drag="schiller-naumann")
     assert res.exit_surface(0) == "left-field"
     assert res.exit_time[0] == pytest.approx(0.051, abs=1.5e-3)

@@ -49,10 +49,11 @@ def _same(a, b):
     np.testing.assert_array_equal(a.substeps, b.substeps)
 
 
-# Each case compiles its own kernel pair (~10 s cold): the default suite keeps a representative
-# law / field of each kind; the whole matrix runs in the validation step (pytest -m validation).
-DEFAULT_LAWS = ("schiller-naumann", "wen-yu")
-DEFAULT_FIELDS = ("gridded", "solid-body")
+# Each case compiles its own kernel pair (~10 s cold): the default suite keeps one law and field
+# (Schiller-Naumann in solid-body rotation); the whole matrix, the body-force switches, the far
+# outlet and the walls run in the validation step (pytest -m validation).
+DEFAULT_LAWS = ("schiller-naumann",)
+DEFAULT_FIELDS = ("solid-body",)
 
 
 def _matrix(names, keep):
@@ -75,11 +76,15 @@ def test_every_field_matches_general_driver(name):
         assert np.sum(fast.exit_index == tracking.EXIT_FIELD) > 0
 
 
+# validation step: a cross-driver check that compiles a kernel variant of its own
+@pytest.mark.validation
 @pytest.mark.parametrize("forces", [(), ("gravity",), ("buoyancy",)])
 def test_body_force_switches_match(forces):
     _same(*_pair(FIELDS["uniform"], "schiller-naumann", forces=forces))
 
 
+# validation step: a cross-driver check that compiles a kernel variant of its own
+@pytest.mark.validation
 def test_far_outlet_takes_the_vectorised_driver_and_changes_nothing():
     fast, gen = _pair(FIELDS["solid-body"], "schiller-naumann")
     p = _particles()
@@ -113,6 +118,8 @@ def _maxdiff(a, b):
     return float(np.max(np.abs(a[m] - b[m]), initial=0.0))
 
 
+# validation step: two more kernel variants (vectorised with walls, general with walls)
+@pytest.mark.validation
 @pytest.mark.parametrize("outlet", [False, True])
 def test_plane_walls_match_general_driver(outlet):
     # particles thrown at the walls of a box (sub-stepped Hertz-Mindlin impacts, friction, spin);

@@ -56,16 +56,18 @@ def _run(p, driver="auto", skin=None, t_end=0.02, **kw):
 @pytest.fixture(scope="module")
 def cluster_runs():
     p = _cluster()
-    return {"cells": _run(p, "cell-list"), "verlet": _run(p), "verlet0": _run(p, skin=0.0),
-            "verlet_wide": _run(p, skin=1e-3)}
+    return {"verlet": _run(p), "verlet0": _run(p, skin=0.0), "verlet_wide": _run(p, skin=1e-3)}
 
 
+# the cell-list driver is a parallel kernel of its own (~35 s to compile on a cold cache): this
+# cross-check runs in the validation step
+@pytest.mark.validation
 def test_verlet_list_equals_cell_list_driver(cluster_runs):
     # The same contacts and arithmetic, but each pair once instead of from both sides and the
     # forces summed in another order: round-off differences, amplified by the repeated contacts
     # of a settling cluster. Tolerance 1e-9 m on positions (5e-7 of a diameter) after 20 ms
     # (1280 steps, every sphere in contact), 1e-6 m/s on velocities.
-    a, b = cluster_runs["cells"], cluster_runs["verlet"]
+    a, b = _run(_cluster(), "cell-list"), cluster_runs["verlet"]
     assert a.info["driver"] == "cell-list" and b.info["driver"] == "verlet-list"
     assert a.n_impacts.sum() > 100 and np.all(a.n_impacts > 0)
     np.testing.assert_allclose(b.final.x, a.final.x, rtol=0, atol=1e-9)
@@ -125,6 +127,8 @@ def test_vacuum_and_contact_step_arguments():
     res = track(None, VACUUM, p, forces=("gravity",), dt=1e-3, t_end=0.04)
     assert res.final.x[0, 2] == pytest.approx(0.01 - 9.81 * 0.04 ** 2 / 2, abs=1e-15)
     # the contact step given directly sets the sub-steps: dt / contact_dt
-    res = track(None, VACUUM, p, forces=("gravity",), dt=1e-4, t_end=1e-3, walls=_box(),
+    # (the floor alone: the vectorised driver's variant for up to two walls, which the contact
+    # tests compile too)
+    res = track(None, VACUUM, p, forces=("gravity",), dt=1e-4, t_end=1e-3, walls=_box()[:1],
                 contact_dt=2.5e-5)
     assert res.info["nsub_max"] == 4 and res.info["contact_dt_min"] == 2.5e-5

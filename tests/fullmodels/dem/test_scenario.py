@@ -9,7 +9,8 @@ from fullmodels.dem import fields
 from fullmodels.dem.scenario import load_scenario
 
 
-def test_user_gridded_stl_and_particle_contacts(tmp_path):
+def _three_scenarios(tmp_path):
+    """The same run with a user-function field, a saved grid and the analytic rotation."""
     (tmp_path / "myflow.py").write_text(textwrap.dedent("""
         import numpy as np
         def velocity(x):
@@ -45,17 +46,34 @@ def test_user_gridded_stl_and_particle_contacts(tmp_path):
         [particle_contacts]
         restitution = 0.45
     """
-    # 10 flow steps: the pair driver sub-steps every step at the Rayleigh step (2055 here), about
-    # 8 s a run; enough to compare the three field types
-    out = []
+    scenarios = []
     for fld in ('type = "user"\nfunction = "myflow:velocity"\nlower = [-0.05, -0.05, -0.01]\n'
                 'upper = [0.05, 0.05, 0.01]\nshape = [11, 11, 3]',
                 'type = "gridded"\nfile = "u.npz"', 'type = "solid-body-rotation"\nomega = 20.0'):
-        p = tmp_path / "s.toml"
+        p = tmp_path / f"s{len(scenarios)}.toml"
         p.write_text(textwrap.dedent(common) + "[field]\n" + fld + "\n")
         sc = load_scenario(p)
         assert len(sc.walls) == 2 and sc.options["particle_contacts"].restitution == 0.45
-        out.append(sc.run().final.x)
+        scenarios.append(sc)
+    return scenarios
+
+
+def test_user_gridded_stl_and_particle_contacts_parse(tmp_path):
+    user, gridded, analytic = _three_scenarios(tmp_path)
+    assert isinstance(user.field, fields.Gridded) and isinstance(gridded.field, fields.Gridded)
+    assert isinstance(analytic.field, fields.SolidBodyRotation)
+    # the user function and the saved grid are the same samples of the same rotation
+    np.testing.assert_allclose(user.field.values, gridded.field.values, rtol=0, atol=1e-15)
+    assert [type(w).__name__ for w in user.walls] == ["TriangleSurface", "Cylinder"]
+
+
+# runs the pair driver with walls for two field kinds (two kernel variants, ~45 s to compile on a
+# cold cache): in the validation step
+@pytest.mark.validation
+def test_user_gridded_stl_and_particle_contacts_run_alike(tmp_path):
+    # 10 flow steps: the pair driver sub-steps every step at the Rayleigh step (2055 here), about
+    # 8 s a run; enough to compare the three field types
+    out = [sc.run().final.x for sc in _three_scenarios(tmp_path)]
     # solid-body rotation is linear, so user/gridded/analytic agree to round-off
     np.testing.assert_allclose(out[0], out[2], atol=1e-13)
     np.testing.assert_allclose(out[1], out[2], atol=1e-13)

@@ -36,6 +36,8 @@ def test_stokes_terminal_velocity_stiff_coal_in_air():
                                                      rel=1e-10)
 
 
+# validation step: a reference comparison that compiles a kernel variant of its own
+@pytest.mark.validation
 def test_schiller_naumann_terminal_velocity_vs_force_balance():
     # Independent reference: root of (rho_p - rho_f) g pi d^3/6 = 3 pi mu d v (Cd Re/24), with the
     # SN formula written out here (not the registry's), scipy brentq. Rubber 1400 in water, 1 mm.
@@ -51,6 +53,8 @@ def test_schiller_naumann_terminal_velocity_vs_force_balance():
     assert -res.velocities[-1, 0, 2] == pytest.approx(vt, rel=1e-8)
 
 
+# validation step: a reference comparison that compiles a kernel variant of its own
+@pytest.mark.validation
 @pytest.mark.parametrize("d, expected", [(0.5e-3, 0.02784), (1e-3, 0.06106), (2e-3, 0.1186)])
 def test_sphere_drag_terminal_velocity_notes_table(d, expected):
     # terminal velocities of the force balance with the sphere-drag law (Marijnissen & Rojek 2016
@@ -59,6 +63,8 @@ def test_sphere_drag_terminal_velocity_notes_table(d, expected):
     assert -res.velocities[-1, 0, 2] == pytest.approx(expected, rel=1e-3)
 
 
+# validation step: a reference comparison that compiles a kernel variant of its own
+@pytest.mark.validation
 def test_clift_terminal_velocity_vs_fluids_v_terminal():
     fl = pytest.importorskip("fluids")
     for d, rho_p, fluid in [(1e-4, 1550.0, AIR), (2e-3, 1400.0, WATER)]:
@@ -145,6 +151,8 @@ def test_solid_body_rotation_exact(frame):
     assert 1.7 < order < 2.3, (errs, order)
 
 
+# validation step: a reference comparison that compiles a kernel variant of its own
+@pytest.mark.validation
 def test_analytic_scheme_first_order_in_rotation():
     d, rho_p, omega = 200e-6, 1400.0, 20.0
     tau = rho_p * d * d / (18 * WATER.mu)
@@ -159,6 +167,8 @@ def test_analytic_scheme_first_order_in_rotation():
     assert 0.8 < math.log2(errs[0] / errs[1]) < 1.2
 
 
+# validation step: a reference comparison that compiles a kernel variant of its own
+@pytest.mark.validation
 def test_gridded_linear_field_reproduces_analytic():
     # trilinear interpolation is exact for a linear field: solid-body rotation sampled on a grid
     # must give the analytic trajectory to round-off

@@ -1,20 +1,8 @@
-"""The FCM verification cases at the fast level (same tolerances as `partrom verify`); the full
-level under the validation marker."""
+"""The FCM verification cases: the full level under the validation marker (the fast level of every
+case, with its README row, runs in tests/fullmodels/test_verification_registry.py)."""
 import pytest
 
-from readme_table import check_readme_row
 from fullmodels.verification import run_cases
-
-
-@pytest.mark.parametrize("name", ["fcm-periodic-drag", "fcm-shear", "fcm-pair", "fcm-pair-monopole",
-                                  "fcm-wall-mobility"])
-def test_case_passes_fast(name):
-    results = run_cases([name], "fast", reuse=True)
-    assert [r.name for r in results] == [name]      # `verify` prints what it accepts
-    for r in results:
-        assert r.passed, (r.name, r.computed, r.reference, r.rel_error, r.tolerance)
-        assert r.source and r.tolerance > 0
-        check_readme_row(r)
 
 
 def test_slit_periodic_image_term_is_lateral_size_independent():

@@ -31,6 +31,9 @@ def test_rkc_stable_on_stiff_and_second_order():
     assert 3.0 < e1 / e2 < 5.0                   # order 2: ratio 4
 
 
+# validation step: extra full-model runs (~10 s each); the default suite runs the fast level of
+# the migration-taylor case and the free-space points above
+@pytest.mark.validation
 @pytest.mark.parametrize("ca", [0.01, 0.05])
 def test_taylor_deformation_in_simple_shear(ca):
     """Small-deformation theory for an elastic sphere in simple shear: D = (5/4) µγ̇/G
@@ -78,6 +81,9 @@ def test_reversibility_odd_part_is_small(free_space_points):
         assert math.hypot(*r["v_odd"]) < 0.05 * math.hypot(r["v_y"], r["v_z"])
 
 
+# validation step: extra full-model runs (~10 s each); the default suite runs the fast level of
+# the migration-taylor case and the free-space points above
+@pytest.mark.validation
 def test_free_space_faster_at_larger_beta_and_ca(free_space_points):
     """Seed 003 §4.1: migration is faster for larger beta and larger Ca_e."""
     ref = free_space_points[(0.2, 0.1)]
@@ -89,6 +95,9 @@ def test_free_space_faster_at_larger_beta_and_ca(free_space_points):
     assert small_ca["deformation"] < ref["deformation"]
 
 
+# validation step: extra full-model runs (~10 s each); the default suite runs the fast level of
+# the migration-taylor case and the free-space points above
+@pytest.mark.validation
 def test_with_walls_migration_towards_axis_and_enhanced(free_space_points):
     """With the FEM wall correction the particle still migrates to the axis (seed 003 §4.1) and
     faster than without walls (wall-induced lift on a deformed particle adds to the curvature
