@@ -25,18 +25,8 @@ MISUNIT = {"length": ["2Hz", "1kPa", "3 m/s", "1 furlong", "5 mL/min"],
            "frequency": ["2um", "1 s", "1 rad"], "dimensionless": ["0.3um", "1Hz", "0.1 kPa"]}
 
 
-@pytest.fixture(autouse=True, scope="module")
-def one_parser():
-    """Build the argument parser once for the module (it is rebuilt on every main() call, which
-    is what a process does once, and what would dominate 1000 in-process calls)."""
-    import functools
-
-    import cli.main
-
-    original = cli.main.build_parser
-    cli.main.build_parser = functools.lru_cache(maxsize=1)(original)
-    yield
-    cli.main.build_parser = original
+# every test of this module runs on one argument parser (tests/cli/conftest.py)
+pytestmark = pytest.mark.usefixtures("one_parser")
 
 
 

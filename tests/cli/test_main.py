@@ -357,24 +357,28 @@ def _art(argv, good, bad):
 
 
 @FUZZ
+@pytest.mark.usefixtures("one_parser")
 @given(argv=_vector(_FOCUS, _FOCUS_FLAGS, templates=_FOCUS_T))
 def test_fuzz_focus(arts, tmp_path, argv):
     _run_inprocess(["focus", *_art(argv, arts["migration"], tmp_path / "none.json")])
 
 
 @FUZZ
+@pytest.mark.usefixtures("one_parser")
 @given(argv=_vector(_MIG, _FOCUS_FLAGS, templates=_MIG_T))
 def test_fuzz_migration_velocity(arts, tmp_path, argv):
     _run_inprocess(["migration-velocity", *_art(argv, arts["migration"], arts["pump"])])
 
 
 @FUZZ
+@pytest.mark.usefixtures("one_parser")
 @given(argv=_vector(_PUMP, _FOCUS_FLAGS, templates=_PUMP_T))
 def test_fuzz_pump(arts, tmp_path, argv):
     _run_inprocess(["pump", *_art(argv, arts["pump"], arts["migration"])])
 
 
 @FUZZ
+@pytest.mark.usefixtures("one_parser")
 @given(argv=_vector({"--plan": ["quick", "default", "full"], "--out": ["a", "b", "c"],
                      "--workers": ["0", "0", "-2", "x"], "--dask-local": ["0", "x"],
                      "--scheduler": ["not-an-address"]}, ("--resume", "--json"),
@@ -391,6 +395,7 @@ def test_fuzz_calibrate(tmp_path, argv):
 
 
 @FUZZ
+@pytest.mark.usefixtures("one_parser")
 @given(argv=_vector({"--holdout": ["1", "2", "0", "-1", "x"], "--seed": ["0", "3", "-1"],
                      "--workers": ["0", "x"]}, ("--json",),
                     positionals=("toy-pump", "toy-pump", "toy-migrationx", "nonsense"),
