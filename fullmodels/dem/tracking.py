@@ -360,7 +360,8 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
         run = K.free_kernel(law.law_id, kind, nw, parallel=n > K.FREE_BLOCK and nthreads > 1)
     elif particle_contacts is None:
         run = K.general_driver(law.law_id, kind, parallel=n > K.BLOCK and nthreads > 1,
-                               solid_walls=int(np.sum(wt != K.W_OUTLET)))
+                               solid_walls=int(np.sum(wt != K.W_OUTLET)),
+                               curved_walls=int(np.sum((wt != K.W_OUTLET) & (wt != K.W_PLANE))))
     elif driver_used == "cell-list":
         run = K.pair_driver(law.law_id, kind)
     else:

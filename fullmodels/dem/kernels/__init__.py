@@ -11,7 +11,7 @@ One concern per module:
   :mod:`.pairs` (particle–particle contacts, cell list rebuilt every sub-step) and
   :mod:`.verlet_pairs` (the same with the Verlet list of :mod:`.neighbours`, each pair once).
 
-``general_driver(law_id, kind_id, parallel, solid_walls)``,
+``general_driver(law_id, kind_id, parallel, solid_walls, curved_walls)``,
 ``free_kernel(law_id, kind_id, nwalls, parallel)``, ``pair_driver(law_id, kind_id)`` and
 ``verlet_pair_driver(law_id, kind_id, ballistic, walls)`` return the driver for a drag law and field
 kind, a callable on the :mod:`.state` tuples. Each is a variant specialised to its law and kind

@@ -25,10 +25,10 @@ BLOCK = 64   # particles advanced together step by step: independent work hides 
 
 
 @jit_call
-def substeps(law, kind, i, ns, h, t, p, fl, walls, rec, m, me, I):
+def substeps(law, kind, i, ns, h, t, p, fl, walls, rec, m, me, I, curved):
     """``ns`` velocity-Verlet sub-steps of length h from time t with wall contacts, particle i of
     mass m, effective mass me (virtual mass included) and moment of inertia I; True if the particle
-    left (the field or through an outlet)."""
+    left (the field or through an outlet). ``curved``: as in :func:`.wall_contact.wall_gap`."""
     v, w = p.v, p.w
     Fc, Tc, exit_id, exit_t, re_max = rec.Fc, rec.Tc, rec.exit_id, rec.exit_t, rec.re_max
     for s in range(ns):
@@ -47,7 +47,7 @@ def substeps(law, kind, i, ns, h, t, p, fl, walls, rec, m, me, I):
             return True
         if Re > re_max[i]:
             re_max[i] = Re
-        f0, f1, f2, t0_, t1_, t2_, ex = wall_contacts(i, p, m, walls, rec, h, ts + h)
+        f0, f1, f2, t0_, t1_, t2_, ex = wall_contacts(i, p, m, walls, rec, h, ts + h, curved)
         if ex:
             exit_t[i] = ts + h
             return True
@@ -63,11 +63,12 @@ def substeps(law, kind, i, ns, h, t, p, fl, walls, rec, m, me, I):
 
 
 @jit_call
-def advance_block(law, kind, i0, i1, solid, p, fl, walls, st, rec):
+def advance_block(law, kind, i0, i1, solid, curved, p, fl, walls, st, rec):
     """All flow steps of particles i0..i1-1, step by step (serial; blocks run in parallel).
     ``solid``: None when no wall is solid (outlets only, or none), so that numba prunes the
     contact code and does not compile it (``is None`` of an argument is resolved at compile
-    time); otherwise the number of solid walls."""
+    time); otherwise the number of solid walls. ``curved``: None when every wall is a plane or an
+    outlet (no cylinder or mesh code compiled), otherwise the number of the others."""
     x, v, w, d, rho_p, active = p.x, p.v, p.w, p.d, p.rho, p.active
     wt, wp, tris = walls.wt, walls.wp, walls.tris
     dt, nsteps, t0, record_every, nsub, reach_factor = st
@@ -90,7 +91,7 @@ def advance_block(law, kind, i0, i1, solid, p, fl, walls, st, rec):
                 reach = reach_factor * sp * dt + 1e-3 * R
                 for k in range(nw):
                     if wt[k] != W_OUTLET:
-                        if gap_of(wt, wp, k, tris, x0, x1, x2, R) < reach:
+                        if gap_of(wt, wp, k, tris, x0, x1, x2, R, curved) < reach:
                             near = True
                             break
             if not near:
@@ -107,7 +108,7 @@ def advance_block(law, kind, i0, i1, solid, p, fl, walls, st, rec):
                             # outlets only (planes): the general wall code is not compiled
                             gk = plane_gap(wp, k, x0, x1, x2, R)
                         else:
-                            gk = gap_of(wt, wp, k, tris, x0, x1, x2, R)
+                            gk = gap_of(wt, wp, k, tris, x0, x1, x2, R, curved)
                         if wt[k] == W_OUTLET:
                             if gk + R < 0.0 and ex < 0:
                                 ex = k
@@ -138,7 +139,8 @@ def advance_block(law, kind, i0, i1, solid, p, fl, walls, st, rec):
                 I = 0.1 * m * d[i] * d[i]
                 ns = nsub[i]
                 nsubsteps[i] += ns
-                if substeps(law, kind, i, ns, dt / ns, t, p, fl, walls, rec, m, me, I):
+                if substeps(law, kind, i, ns, dt / ns, t, p, fl, walls, rec, m, me, I,
+                            curved):
                     active[i] = False
         cnt += 1
         if cnt == record_every:
@@ -154,18 +156,19 @@ def _make_launcher(LAW, KIND, PARALLEL):
     more than the rest of the driver)."""
 
     @numba.njit(cache=True, parallel=bool(PARALLEL), fastmath=FASTMATH, error_model="numpy")
-    def track_independent(solid, p, fl, walls, st, rec):
+    def track_independent(solid, curved, p, fl, walls, st, rec):
         """Advance every active particle ``st.nsteps`` flow steps of ``st.dt`` (each particle
         alone: walls only, no particle pairs). Sub-steps ``dt/nsub[i]`` when within reach of a
-        wall; ``solid`` None: no solid wall (see :func:`advance_block`)."""
+        wall; ``solid`` None: no solid wall, ``curved`` None: planes and outlets only (see
+        :func:`advance_block`)."""
         # the flag read in the body puts it in the closure, which numba's on-disk cache keys on:
         # without it the serial and the parallel launcher (same code, same name) share one entry
         parallel_variant = PARALLEL  # noqa: F841
         n = p.x.shape[0]
         nblocks = (n + BLOCK - 1) // BLOCK
         for b in numba.prange(nblocks):
-            advance_block(LAW, KIND, b * BLOCK, min(n, (b + 1) * BLOCK), solid, p, fl, walls,
-                          st, rec)
+            advance_block(LAW, KIND, b * BLOCK, min(n, (b + 1) * BLOCK), solid, curved, p, fl,
+                          walls, st, rec)
 
     return track_independent
 
@@ -173,11 +176,14 @@ def _make_launcher(LAW, KIND, PARALLEL):
 _launcher = variant_cache(_make_launcher)
 
 
-def general_driver(law, kind, parallel=True, solid_walls=1):
+def general_driver(law, kind, parallel=True, solid_walls=1, curved_walls=1):
     """The general driver for drag law id ``law`` and field kind id ``kind``: a callable
     ``(particles, flow, walls, stepping, records)`` (:mod:`.state`), built on first use and
     cached on disk per (law, kind, parallel); ``parallel=False`` runs the blocks of ``BLOCK``
     particles one after the other (same results). ``solid_walls``: the number of walls that are
-    not outlets; with none, the contact code is not compiled."""
+    not outlets; with none, the contact code is not compiled. ``curved_walls``: the number of
+    walls that are neither planes nor outlets (cylinders, meshes); with none, their gap code is
+    not compiled."""
     solid = int(solid_walls) if solid_walls else None
-    return functools.partial(_launcher(law, kind, bool(parallel)), solid)
+    curved = int(curved_walls) if curved_walls else None
+    return functools.partial(_launcher(law, kind, bool(parallel)), solid, curved)

@@ -295,9 +295,10 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
                             I = 0.1 * m * d[i] * d[i]
                             ns = nsub[i]
                             nst[j] += ns
-                            # LAW, KIND constants: the general driver's variant of substeps
+                            # LAW, KIND constants: the general driver's variant of substeps;
+                            # planes and outlets only (curved None)
                             if substeps(LAW, KIND, i, ns, dt / ns, t, p, fl, walls, rec, m, me,
-                                        I):
+                                        I, None):
                                 active[i] = False
                                 S[_R_ACT, j] = 0.0
                             for c in range(3):

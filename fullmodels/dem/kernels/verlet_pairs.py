@@ -201,13 +201,14 @@ def _make_verlet_pairs(LAW, KIND, BALLISTIC, WALLS):
                                        + (x[i, 1] - wp[k, 1]) * wp[k, 4]
                                        + (x[i, 2] - wp[k, 2]) * wp[k, 5] - R[i])
                             else:
-                                gap = gap_of(wt, wp, k, tris, x[i, 0], x[i, 1], x[i, 2], R[i])
+                                gap = gap_of(wt, wp, k, tris, x[i, 0], x[i, 1], x[i, 2], R[i],
+                                             nw)
                             if gap < 0.0:
                                 near = True
                                 break
                         if near:
                             g0, g1, g2, u0, u1, u2, ex = wall_contacts(i, p, m[i], walls, rec, h,
-                                                                       ts + h)
+                                                                       ts + h, nw)
                             if ex:
                                 exit_t[i] = ts + h
                                 leave[i] = True

@@ -52,11 +52,13 @@ def _closest_on_triangle(px, py, pz, T):
 
 
 @jit_call
-def wall_gap(wt, wp, tris, x0, x1, x2, R):
+def wall_gap(wt, wp, tris, x0, x1, x2, R, curved):
     """Gap (centre distance minus radius), unit normal from wall to particle, wall velocity at the
-    contact point and wall angular velocity."""
+    contact point and wall angular velocity. ``curved`` None: every wall of the run is a plane or
+    an outlet, and the cylinder and mesh code is not compiled (numba resolves ``is None`` of an
+    argument at compile time); otherwise any integer."""
     z = 0.0
-    if wt == W_PLANE or wt == W_OUTLET:
+    if curved is None or wt == W_PLANE or wt == W_OUTLET:
         dist = (x0 - wp[0]) * wp[3] + (x1 - wp[1]) * wp[4] + (x2 - wp[2]) * wp[5]
         return dist - R, wp[3], wp[4], wp[5], z, z, z, z, z, z
     if wt == W_CYLINDER:
@@ -116,20 +118,21 @@ def plane_gap(wp, k, x0, x1, x2, R):
 
 
 @jit_inline
-def gap_of(wt, wp, k, tris, x0, x1, x2, R):
-    """Gap of wall k only (as :func:`wall_gap`), planes and outlets inline: the per-step reach
-    tests."""
+def gap_of(wt, wp, k, tris, x0, x1, x2, R, curved):
+    """Gap of wall k only (as :func:`wall_gap`, same ``curved``), planes and outlets inline: the
+    per-step reach tests."""
     t = wt[k]
     if t == W_PLANE or t == W_OUTLET:
         return plane_gap(wp, k, x0, x1, x2, R)
-    return wall_gap(t, wp[k], tris, x0, x1, x2, R)[0]
+    return wall_gap(t, wp[k], tris, x0, x1, x2, R, curved)[0]
 
 
 @jit_call
-def wall_contacts(i, p, m, walls, rec, h, t):
+def wall_contacts(i, p, m, walls, rec, h, t, curved):
     """Contact force and torque of all ``walls`` (:class:`.state.Walls`) on particle i of ``p``
     (mass m) over a sub-step h ending at time t; updates the springs, the impact log and the exit
-    of ``rec`` (:class:`.state.Records`). Returns (F0, F1, F2, T0, T1, T2, exited)."""
+    of ``rec`` (:class:`.state.Records`). ``curved`` as in :func:`wall_gap`. Returns (F0, F1, F2,
+    T0, T1, T2, exited)."""
     x, v, w, d, Ep, nup = p.x, p.v, p.w, p.d[i], p.E, p.nu
     wt, wp, wm, tris, clamp = walls.wt, walls.wp, walls.wm, walls.tris, walls.clamp
     spr, incont, log, nlog = rec.spr, rec.incont, rec.log, rec.nlog
@@ -140,7 +143,8 @@ def wall_contacts(i, p, m, walls, rec, h, t):
     K = log.shape[1]
     for k in range(nw):
         gap, n0, n1, n2, vw0, vw1, vw2, ow0, ow1, ow2 = wall_gap(wt[k], wp[k], tris,
-                                                                 x[i, 0], x[i, 1], x[i, 2], R)
+                                                                 x[i, 0], x[i, 1], x[i, 2], R,
+                                                                 curved)
         if wt[k] == W_OUTLET:
             if gap + R < 0.0:
                 exit_id[i] = k
