@@ -66,7 +66,8 @@ def _make_pairs(LAW, KIND):
                                                            nw)
                     m = rho_p[i] * math.pi * d[i] ** 3 / 6.0
                     if nw > 0:
-                        g0, g1, g2, u0, u1, u2, ex = wall_contacts(i, p, m, walls, rec, h, ts + h, nw)
+                        g0, g1, g2, u0, u1, u2, ex = wall_contacts(i, p, m, walls, rec, h, ts + h,
+                                                                   nw)
                         if ex:
                             exit_t[i] = ts + h
                             leave[i] = True

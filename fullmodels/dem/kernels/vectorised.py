@@ -68,8 +68,8 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
     and Re, drag, phi, update, gaps at the new position, commit): the bounds check, the choice
     series / closed form in phi and the drag regimes are selects, inactive lanes are carried along
     unchanged, Schiller-Naumann and sphere-drag call no libm function (:mod:`fastmath` exp and
-    pow), the wall loops are unrolled (NW constant), so LLVM vectorises every stage; short bodies let the core overlap iterations. Lanes that
-    leave the field or an outlet, or that are (or would end) in reach of a wall, are flagged and
+    pow), the wall loops are unrolled (NW constant), so LLVM vectorises every stage; short bodies
+    let the core overlap iterations. Lanes that leave the field or an outlet, or that are (or would end) in reach of a wall, are flagged and
     handled after the stages by the general code (:func:`.general.substeps`, the same
     velocity-Verlet contact sub-steps as the general driver). ``PARALLEL`` False runs the blocks
     one after the other (same results): a run of one block needs no parallel region, whose
@@ -331,8 +331,9 @@ _vectorised = variant_cache(_make_free_kernel)
 def free_kernel(law, kind, nwalls=0, parallel=True):
     """The vectorised driver specialised to drag law id ``law``, field kind ``kind`` and the number
     ``nwalls`` (<= MAX_FREE_WALLS) of plane walls and outlets, built on first use, compiled once
-    and cached on disk per (law, kind, wall count, parallel). It covers runs with at most MAX_FREE_WALLS walls, all planes
-    or outlets, with only drag, gravity and buoyancy (no force that needs the velocity gradient),
+    and cached on disk per (law, kind, wall count, parallel). It covers runs with at most
+    MAX_FREE_WALLS walls, all planes or outlets, with only drag, gravity and buoyancy (no force
+    that needs the velocity gradient),
     in an inertial frame, with the ``analytic`` scheme; the general driver handles
     everything else. ``parallel=False``: the blocks of FREE_BLOCK particles one after the other
     (same results, no parallel region to compile)."""

@@ -16,8 +16,7 @@ import math
 import numba
 import numpy as np
 
-from .common import (EXIT_FIELD, F_GRAVITY, F_VMASS, FASTMATH, W_OUTLET, W_PLANE, record_state,
-                     variant_cache)
+from .common import EXIT_FIELD, F_GRAVITY, F_VMASS, FASTMATH, record_state, variant_cache
 from .flow_step import flow_step
 from .hertz_mindlin import hertz_mindlin_inline, rolling_torque
 from .neighbours import build_neighbour_list, carry_pair_state, needs_rebuild
@@ -187,23 +186,14 @@ def _make_verlet_pairs(LAW, KIND, BALLISTIC, WALLS):
                         return
                 if WALLS > 0:
                     for i in range(n):
-                        if not active[i] or nw == 0:
+                        if not active[i]:
                             continue
                         # the full wall contact (springs, impact log, exits) only where a wall
-                        # touches or was touching: the gaps alone are cheap
+                        # touches or was touching: the gaps alone are cheap (planes inline)
                         near = False
                         for k in range(nw):
-                            if incont[i, k] != 0:
-                                near = True
-                                break
-                            if wt[k] == W_PLANE or wt[k] == W_OUTLET:
-                                gap = ((x[i, 0] - wp[k, 0]) * wp[k, 3]
-                                       + (x[i, 1] - wp[k, 1]) * wp[k, 4]
-                                       + (x[i, 2] - wp[k, 2]) * wp[k, 5] - R[i])
-                            else:
-                                gap = gap_of(wt, wp, k, tris, x[i, 0], x[i, 1], x[i, 2], R[i],
-                                             nw)
-                            if gap < 0.0:
+                            if incont[i, k] != 0 or gap_of(wt, wp, k, tris, x[i, 0], x[i, 1],
+                                                           x[i, 2], R[i], nw) < 0.0:
                                 near = True
                                 break
                         if near:
