@@ -69,11 +69,12 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
     series / closed form in phi and the drag regimes are selects, inactive lanes are carried along
     unchanged, Schiller-Naumann and sphere-drag call no libm function (:mod:`fastmath` exp and
     pow), the wall loops are unrolled (NW constant), so LLVM vectorises every stage; short bodies
-    let the core overlap iterations. Lanes that leave the field or an outlet, or that are (or would end) in reach of a wall, are flagged and
-    handled after the stages by the general code (:func:`.general.substeps`, the same
-    velocity-Verlet contact sub-steps as the general driver). ``PARALLEL`` False runs the blocks
-    one after the other (same results): a run of one block needs no parallel region, whose
-    compilation (numba's parfor passes) is most of this driver's first-run cost."""
+    let the core overlap iterations. Lanes that leave the field or an outlet, or that are (or
+    would end) in reach of a wall, are flagged and handled after the stages by the general code
+    (:func:`.general.substeps`, the same velocity-Verlet contact sub-steps as the general
+    driver). ``PARALLEL`` False runs the blocks one after the other (same results): a run of one
+    block needs no parallel region, whose compilation (numba's parfor passes) is most of this
+    driver's first-run cost."""
 
     @numba.njit(cache=True, parallel=bool(PARALLEL), fastmath=FASTMATH, error_model="numpy")
     def track_free(p, fl, walls, st, rec):
