@@ -324,7 +324,8 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
                         np.ones(n, np.bool_))
     flow = K.Flow(fp, grid, dp, int(flags), float(cvm), g, Om, float(fluid.rho), float(fluid.mu),
                   scheme == "midpoint")
-    wall_set = K.Walls(wt, wp, wm, tris, bool(clamp_normal))
+    # no mesh: tris None, so that the kernels do not compile the mesh code
+    wall_set = K.Walls(wt, wp, wm, tris if len(tris) else None, bool(clamp_normal))
     stepping = K.Stepping(float(dt), nsteps, 0.0, record_every, nsub, float(reach_factor))
     nw = len(walls)
     free = (driver == "auto" and particle_contacts is None and scheme == "analytic"

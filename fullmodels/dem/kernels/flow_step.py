@@ -86,7 +86,7 @@ def phi_small(z):
     return p1, p2, 1.0 - z * p1
 
 
-@jit_inline
+@jit_call
 def phi(z):
     r"""(phi_1, phi_2, e^-z) of the exponential step, :math:`\varphi_1 = (1 - e^{-z})/z`,
     :math:`\varphi_2 = (z - 1 + e^{-z})/z^2` (series below PHI_SERIES, where the closed forms

@@ -42,13 +42,14 @@ class Flow(NamedTuple):
 
 class Walls(NamedTuple):
     """Wall types ``wt`` (nw,), parameters ``wp`` (nw, 16), materials ``wm`` (nw, 5: E, nu, beta,
-    friction, rolling friction), triangles ``tris`` (ntri, 3, 3) of the meshes, and ``clamp`` (the
-    normal contact force clamped at zero)."""
+    friction, rolling friction), triangles ``tris`` (ntri, 3, 3) of the meshes (None without a
+    mesh: the mesh code is then not compiled), and ``clamp`` (the normal contact force clamped at
+    zero)."""
 
     wt: np.ndarray
     wp: np.ndarray
     wm: np.ndarray
-    tris: np.ndarray
+    tris: "np.ndarray | None"
     clamp: bool
 
 

@@ -56,12 +56,13 @@ def wall_gap(wt, wp, tris, x0, x1, x2, R, curved):
     """Gap (centre distance minus radius), unit normal from wall to particle, wall velocity at the
     contact point and wall angular velocity. ``curved`` None: every wall of the run is a plane or
     an outlet, and the cylinder and mesh code is not compiled (numba resolves ``is None`` of an
-    argument at compile time); otherwise any integer."""
+    argument at compile time); otherwise any integer. ``tris`` None: no wall is a mesh, and the
+    mesh code is not compiled (the other walls are then cylinders)."""
     z = 0.0
     if curved is None or wt == W_PLANE or wt == W_OUTLET:
         dist = (x0 - wp[0]) * wp[3] + (x1 - wp[1]) * wp[4] + (x2 - wp[2]) * wp[5]
         return dist - R, wp[3], wp[4], wp[5], z, z, z, z, z, z
-    if wt == W_CYLINDER:
+    if tris is None or wt == W_CYLINDER:
         # wp: a(3) e(3) radius side omega ; side +1 particle outside, -1 inside
         ex, ey, ez = wp[3], wp[4], wp[5]
         rx, ry, rz = x0 - wp[0], x1 - wp[1], x2 - wp[2]
@@ -117,7 +118,7 @@ def plane_gap(wp, k, x0, x1, x2, R):
             + (x2 - wp[k, 2]) * wp[k, 5] - R)
 
 
-@jit_inline
+@jit_call
 def gap_of(wt, wp, k, tris, x0, x1, x2, R, curved):
     """Gap of wall k only (as :func:`wall_gap`, same ``curved``), planes and outlets inline: the
     per-step reach tests."""
