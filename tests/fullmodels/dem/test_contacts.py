@@ -137,14 +137,28 @@ def test_rolling_friction_stops_a_rolling_sphere():
     assert res.final.omega[0, 1] * R == pytest.approx(res.final.v[0, 0], rel=0.02)  # no slip
 
 
-def test_stl_surface_equals_plane_and_roundtrip(tmp_path):
-    # a plate of two triangles (binary and ASCII STL) gives the same impact as the Plane
-    T = np.array([[[-1, -1, 0], [1, -1, 0], [1, 1, 0]], [[-1, -1, 0], [1, 1, 0], [-1, 1, 0]]],
-                 float) * 0.05
-    C.write_stl_ascii(tmp_path / "a.stl", T)
-    C.write_stl_binary(tmp_path / "b.stl", T)
-    np.testing.assert_allclose(C.read_stl(tmp_path / "a.stl"), T, atol=1e-12)
-    np.testing.assert_allclose(C.read_stl(tmp_path / "b.stl"), T, atol=1e-7)
+_PLATE = np.array([[[-1, -1, 0], [1, -1, 0], [1, 1, 0]], [[-1, -1, 0], [1, 1, 0], [-1, 1, 0]]],
+                  float) * 0.05
+
+
+def test_stl_roundtrip(tmp_path):
+    # a plate of two triangles written as binary and ASCII STL and read back
+    C.write_stl_ascii(tmp_path / "a.stl", _PLATE)
+    C.write_stl_binary(tmp_path / "b.stl", _PLATE)
+    np.testing.assert_allclose(C.read_stl(tmp_path / "a.stl"), _PLATE, atol=1e-12)
+    np.testing.assert_allclose(C.read_stl(tmp_path / "b.stl"), _PLATE, atol=1e-7)
+    with pytest.raises(ValueError, match="STL"):
+        (tmp_path / "bad.stl").write_bytes(b"garbage" * 20)
+        C.read_stl(tmp_path / "bad.stl")
+
+
+# validation step: the general driver with curved walls (cylinder, mesh) compiles variants of its
+# own (~10 s each cold) for the two tests below; the default suite runs the cylinder code in the
+# solid-body-rotation example (tests/cli/test_drag_track.py)
+@pytest.mark.validation
+def test_stl_surface_equals_plane(tmp_path):
+    # the plate of two triangles (binary STL) gives the same impact as the Plane
+    C.write_stl_binary(tmp_path / "b.stl", _PLATE)
     rub, steel = C.MATERIALS["rubber-shi2025"], C.MATERIALS["steel-shi2025"]
     cc = C.WallContact(steel, 0.48, 0.16, 0.0)
     out = []
@@ -156,11 +170,9 @@ def test_stl_surface_equals_plane_and_roundtrip(tmp_path):
                          t_end=6e-3))
     np.testing.assert_allclose(out[1].final.v, out[0].final.v, rtol=1e-9, atol=1e-9)
     assert out[1].n_impacts[0] == 1
-    with pytest.raises(ValueError, match="STL"):
-        (tmp_path / "bad.stl").write_bytes(b"garbage" * 20)
-        C.read_stl(tmp_path / "bad.stl")
 
 
+@pytest.mark.validation
 def test_cylinder_inside_and_rotating():
     # normal impact on the inside of a large pipe ~ plane; on a rotating hub the wall speed enters
     # the tangential contact: a particle at rest touching a spinning hub is dragged along +theta

@@ -129,14 +129,16 @@ def test_viscous_torque_spin_decay():
     # (Rubinow-Keller); implicit in the spin, so dt >> tau_w is stable
     d, rho_p, w0 = 20e-6, 2000.0, 1.0
     tau_w = rho_p * d * d / (60 * WATER.mu)
+    # the particle does not translate, so the drag law does not enter: Stokes drag, the general
+    # driver's variant of the tracking tests
     p = Particles.create(np.zeros((1, 3)), diameter=d, density=rho_p, omega=(0, 0, w0))
     res = track(fields.Uniform(), WATER, p, forces=("viscous-torque",), dt=tau_w / 4,
-                t_end=tau_w)
+                t_end=tau_w, drag="stokes")
     re_r = WATER.rho * w0 * d * d / WATER.mu
     assert res.final.omega[0, 2] == pytest.approx(w0 * math.exp(-1), rel=3 * re_r ** 0.6 / 40)
     p = Particles.create(np.zeros((1, 3)), diameter=d, density=rho_p, omega=(0, 0, w0))
     stiff = track(fields.Uniform(), WATER, p, forces=("viscous-torque",), dt=100 * tau_w,
-                  t_end=100 * tau_w)
+                  t_end=100 * tau_w, drag="stokes")
     assert abs(stiff.final.omega[0, 2]) < 1e-30
 
 
@@ -179,11 +181,15 @@ def test_import_vtu_and_npz(tmp_path):
         fields.gridded_from_npz(tmp_path / "bad.npz")
 
 
+# validation step: the only driver run in a gridded field of the default suite would compile a
+# kernel variant of its own (~14 s cold) for this check
+@pytest.mark.validation
 def test_left_field_exit():
     f = fields.Gridded.sample(fields.Uniform((1.0, 0, 0)), (0, 0, 0), (0.1, 0.1, 0.1), (3, 3, 3))
     p = Particles.create([[0.05, 0.05, 0.05]], diameter=100e-6, density=1000.0,
                          velocity=(1.0, 0, 0))
-    # no slip, so no drag whatever the law: Schiller-Naumann's variant is compiled for other tests
+    # no slip, so no drag whatever the law: Schiller-Naumann, the variant of the validation
+    # step's gridded cross-driver check (test_free_kernel)
     res = track(f, WATER, p, forces=(), dt=1e-3, t_end=0.2, drag="schiller-naumann")
     assert res.exit_surface(0) == "left-field"
     assert res.exit_time[0] == pytest.approx(0.051, abs=1.5e-3)

@@ -53,21 +53,29 @@ def _run(p, driver="auto", skin=None, t_end=0.02, **kw):
                  neighbour_skin=skin, **kw)
 
 
-@pytest.fixture(scope="module")
-def cluster_runs():
-    p = _cluster()
-    return {"verlet": _run(p), "verlet0": _run(p, skin=0.0), "verlet_wide": _run(p, skin=1e-3)}
+def _converging(seed=3):
+    # the 36 spheres thrown together in free space (contacts between them only)
+    p = _cluster(seed)
+    p.v[:] = -(p.x - p.x.mean(0)) * 50.0          # converging at up to ~0.3 m/s
+    return p
+
+
+def _free_run(p, skin=None):
+    # no walls: the ballistic Verlet-list variant the momentum test and dem-hertz-pair compile
+    return track(None, VACUUM, p, forces=(), dt=1.5625e-5, t_end=0.02, record_every=1280,
+                 contact_dt=1.5625e-5, particle_contacts=C.ParticleContact(0.5, 0.5, 0.01),
+                 neighbour_skin=skin)
 
 
 # the cell-list driver is a parallel kernel of its own (~35 s to compile on a cold cache): this
 # cross-check runs in the validation step
 @pytest.mark.validation
-def test_verlet_list_equals_cell_list_driver(cluster_runs):
+def test_verlet_list_equals_cell_list_driver():
     # The same contacts and arithmetic, but each pair once instead of from both sides and the
     # forces summed in another order: round-off differences, amplified by the repeated contacts
     # of a settling cluster. Tolerance 1e-9 m on positions (5e-7 of a diameter) after 20 ms
     # (1280 steps, every sphere in contact), 1e-6 m/s on velocities.
-    a, b = _run(_cluster(), "cell-list"), cluster_runs["verlet"]
+    a, b = _run(_cluster(), "cell-list"), _run(_cluster())
     assert a.info["driver"] == "cell-list" and b.info["driver"] == "verlet-list"
     assert a.n_impacts.sum() > 100 and np.all(a.n_impacts > 0)
     np.testing.assert_allclose(b.final.x, a.final.x, rtol=0, atol=1e-9)
@@ -77,13 +85,15 @@ def test_verlet_list_equals_cell_list_driver(cluster_runs):
     np.testing.assert_allclose(b.peak_force, a.peak_force, rtol=1e-6)
 
 
-def test_results_independent_of_the_skin(cluster_runs):
+def test_results_independent_of_the_skin():
     # skin 0 rebuilds the list every step (no Verlet list in effect); 0.2 mm (default) and 1 mm
-    # rebuild rarely: the same pairs touch, only the summation order can differ (same tolerance)
-    ref = cluster_runs["verlet0"]
-    assert ref.info["neighbour_list_builds"] >= 1000
-    for key in ("verlet", "verlet_wide"):
-        r = cluster_runs[key]
+    # rebuild rarely: the same pairs touch, only the summation order can differ (tolerance of the
+    # cell-list cross-check). The Verlet-list driver with walls: the validation step's cross-check.
+    p = _converging()
+    ref = _free_run(p, skin=0.0)
+    assert ref.info["neighbour_list_builds"] >= 1000 and ref.n_impacts.sum() > 20
+    for skin in (None, 1e-3):
+        r = _free_run(p, skin=skin)
         assert r.info["neighbour_list_builds"] < ref.info["neighbour_list_builds"] / 5
         np.testing.assert_allclose(r.final.x, ref.final.x, rtol=0, atol=1e-9)
         np.testing.assert_array_equal(r.n_impacts, ref.n_impacts)
@@ -92,8 +102,7 @@ def test_results_independent_of_the_skin(cluster_runs):
 def test_pair_momentum_conserved_without_walls():
     # 36 spheres thrown together in free space: momentum is conserved to round-off (each pair's
     # force is applied once, equal and opposite)
-    p = _cluster(3)
-    p.v[:] = -(p.x - p.x.mean(0)) * 50.0          # converging at up to ~0.3 m/s
+    p = _converging()
     res = track(None, VACUUM, p, forces=(), dt=1.5625e-5, t_end=0.01, record_every=640,
                 contact_dt=1.5625e-5, particle_contacts=C.ParticleContact(0.5, 0.5, 0.01))
     assert res.n_impacts.sum() > 20
@@ -123,12 +132,13 @@ def test_vacuum_and_contact_step_arguments():
         track(None, VACUUM, p, forces=("gravity", "virtual-mass"), dt=1e-4, t_end=1e-3)
     with pytest.raises(ValueError, match="contact_dt"):
         track(None, VACUUM, p, dt=1e-4, t_end=1e-3, contact_dt=-1.0, walls=_box())
-    # free fall in vacuum is exact: z = z0 - g t^2 / 2
-    res = track(None, VACUUM, p, forces=("gravity",), dt=1e-3, t_end=0.04)
+    # free fall in vacuum is exact: z = z0 - g t^2 / 2 (the sphere stops 1.2 mm above the floor;
+    # the floor alone: the vectorised driver's variant for up to two walls, which the next call
+    # and the contact tests compile too)
+    res = track(None, VACUUM, p, forces=("gravity",), dt=1e-3, t_end=0.04, walls=_box()[:1])
     assert res.final.x[0, 2] == pytest.approx(0.01 - 9.81 * 0.04 ** 2 / 2, abs=1e-15)
+    assert res.n_impacts[0] == 0
     # the contact step given directly sets the sub-steps: dt / contact_dt
-    # (the floor alone: the vectorised driver's variant for up to two walls, which the contact
-    # tests compile too)
     res = track(None, VACUUM, p, forces=("gravity",), dt=1e-4, t_end=1e-3, walls=_box()[:1],
                 contact_dt=2.5e-5)
     assert res.info["nsub_max"] == 4 and res.info["contact_dt_min"] == 2.5e-5
