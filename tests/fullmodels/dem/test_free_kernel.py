@@ -49,18 +49,25 @@ def _same(a, b):
     np.testing.assert_array_equal(a.substeps, b.substeps)
 
 
-# Each case compiles its own kernel pair (~10 s cold): the default suite keeps one law and field
-# (Schiller-Naumann in solid-body rotation); the whole matrix, the body-force switches, the far
-# outlet and the walls run in the validation step (pytest -m validation).
-DEFAULT_LAWS = ("schiller-naumann",)
-DEFAULT_FIELDS = ("solid-body",)
+def test_sphere_drag_with_far_outlet_matches_general_driver():
+    # the default suite's cross-check: the kernel variants that other tests and the shipped
+    # examples compile anyway (sphere drag in a uniform field; the vectorised driver's variant for
+    # up to two plane walls, which the contact tests run, and the general driver's without solid
+    # walls, which examples/settling.toml runs); every law and field kind: the validation step
+    fast, gen = _pair(FIELDS["uniform"], "sphere-drag", walls=[FAR])
+    _same(fast, gen)
+    # both regimes of the law: some particles reach Re > 1000 (Newton regime), others stay below
+    assert np.any(gen.re_max > 1000.0) and np.any(gen.re_max < 1000.0)
 
 
-def _matrix(names, keep):
-    return [n if n in keep else pytest.param(n, marks=pytest.mark.validation) for n in names]
+# Each case below compiles its own kernel pair (~10 s cold): the whole matrix, the body-force
+# switches, the far outlet in a rotating field and the walls run in the validation step
+# (pytest -m validation).
+def _matrix(names):
+    return [pytest.param(n, marks=pytest.mark.validation) for n in names]
 
 
-@pytest.mark.parametrize("law", _matrix(drag.drag_law_names(), DEFAULT_LAWS))
+@pytest.mark.parametrize("law", _matrix(drag.drag_law_names()))
 def test_every_law_matches_general_driver(law):
     kw = {"voidage": 0.8} if drag.get_drag_law(law).uses_voidage else {}
     if law == "haider-levenspiel":
@@ -68,7 +75,7 @@ def test_every_law_matches_general_driver(law):
     _same(*_pair(FIELDS["solid-body"], law, **kw))
 
 
-@pytest.mark.parametrize("name", _matrix(sorted(FIELDS), DEFAULT_FIELDS))
+@pytest.mark.parametrize("name", _matrix(sorted(FIELDS)))
 def test_every_field_matches_general_driver(name):
     fast, gen = _pair(FIELDS[name], "schiller-naumann")
     _same(fast, gen)
