@@ -132,7 +132,7 @@ def test_vacuum_and_contact_step_arguments():
         track(None, VACUUM, p, forces=("gravity", "virtual-mass"), dt=1e-4, t_end=1e-3)
     with pytest.raises(ValueError, match="contact_dt"):
         track(None, VACUUM, p, dt=1e-4, t_end=1e-3, contact_dt=-1.0, walls=_box())
-    # free fall in vacuum is exact: z = z0 - g t^2 / 2 (the sphere stops 1.2 mm above the floor;
+    # free fall in vacuum is exact: z = z0 - g t^2 / 2 (the sphere ends the fall 1.2 mm above the floor;
     # the floor alone: the vectorised driver's variant for up to two walls, which the next call
     # and the contact tests compile too)
     res = track(None, VACUUM, p, forces=("gravity",), dt=1e-3, t_end=0.04, walls=_box()[:1])
