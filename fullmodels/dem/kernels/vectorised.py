@@ -30,6 +30,9 @@ MAX_FREE_WALLS = 8    # plane walls / outlets of the vectorised driver (a compil
 _C_NONE, _C_FIELD, _C_SUB, _C_OUTLET = 0.0, 1.0, 2.0, 3.0
 
 
+_NOOP_WALL = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0)
+
+
 @jit_inline
 def _wall_tuple(wt, wp, k):
     """(point, unit normal, type) of plane wall / outlet k as 7 scalars, type 1 solid, 0 outlet;
@@ -120,10 +123,14 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
                 S[_R_ACT, j] = 1.0 if active[i] else 0.0
                 S[_R_RAD, j] = 0.5 * d[i]
             # the walls as scalars (loop invariants of the lane loops)
-            W0, W1 = _wall_tuple(wt, wp, 0), _wall_tuple(wt, wp, 1)
-            W2, W3 = _wall_tuple(wt, wp, 2), _wall_tuple(wt, wp, 3)
-            W4, W5 = _wall_tuple(wt, wp, 4), _wall_tuple(wt, wp, 5)
-            W6, W7 = _wall_tuple(wt, wp, 6), _wall_tuple(wt, wp, 7)
+            W0 = _wall_tuple(wt, wp, 0) if NW > 0 else _NOOP_WALL
+            W1 = _wall_tuple(wt, wp, 1) if NW > 1 else _NOOP_WALL
+            W2 = _wall_tuple(wt, wp, 2) if NW > 2 else _NOOP_WALL
+            W3 = _wall_tuple(wt, wp, 3) if NW > 3 else _NOOP_WALL
+            W4 = _wall_tuple(wt, wp, 4) if NW > 4 else _NOOP_WALL
+            W5 = _wall_tuple(wt, wp, 5) if NW > 5 else _NOOP_WALL
+            W6 = _wall_tuple(wt, wp, 6) if NW > 6 else _NOOP_WALL
+            W7 = _wall_tuple(wt, wp, 7) if NW > 7 else _NOOP_WALL
             cnt = 0
             for step in range(nsteps):
                 t = t0 + step * dt
