@@ -189,7 +189,7 @@ def _make_verlet_pairs(LAW, KIND, BALLISTIC, WALLS):
                         if not active[i]:
                             continue
                         # the full wall contact (springs, impact log, exits) only where a wall
-                        # touches or was touching: the gaps alone are cheap (planes inline in gap_of)
+                        # touches or was touching: the gaps alone are cheap (plane gaps inline)
                         near = False
                         for k in range(nw):
                             if incont[i, k] != 0 or gap_of(wt, wp, k, tris, x[i, 0], x[i, 1],
