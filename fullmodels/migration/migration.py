@@ -33,13 +33,13 @@ import numpy as np
 from problems.migration import (PARAMETERS, START_FRACTION, STOP_FRACTION, available_distance,
                                 focusing_length_law)
 
+from ..model_spec import ModelSpec
 from .duct import SquareDuctFlow
 from .particle import ElasticParticle, simulate
 
-# Version of the model's results, read by the calibration registry (calibration/campaign_migration.py:
-# run_point.model_version or fullmodels.migration.MODEL_VERSION; without it the source is hashed and
-# every edit invalidates campaign records). Bump it when a change of the physics or numerics changes
-# results (docs/migration.md, "Model version"); refactors that give the same numbers keep it.
+# Version of the model's results: part of the key of every campaign record (the spec ``MODEL`` below).
+# Bump it when a change of the physics or numerics changes results (docs/migration.md, "Model
+# version"); refactors that give the same numbers keep it.
 MODEL_VERSION = "migration-1.0.1"  # 1.0.1: the duct series summed to 1e-12 (docs/migration.md)
 
 WALLS = "none (free-space disturbance; walls only through the undisturbed duct profile)"  # walls="none"
@@ -206,6 +206,19 @@ def run_point(params):
 
 
 run_point.model_version = MODEL_VERSION
+
+OUTPUTS = {
+    "v_y": ("u_mean", "quasi-steady lateral migration velocity, y component (even part in Q)"),
+    "v_z": ("u_mean", "quasi-steady lateral migration velocity, z component"),
+    "v_error": ("u_mean", "error estimate of (v_y, v_z): odd part, fit and unsteady parts"),
+    "u_axial": ("u_mean", "axial velocity of the particle"),
+    "deformation": ("1", "Taylor deformation (L - B)/(L + B) over the window"),
+    "wall_time_s": ("s", "wall time of the point"),
+}
+# the declaration campaigns run (fullmodels.model_spec)
+MODEL = ModelSpec("migration", MODEL_VERSION, run_point, PARAMETERS, OUTPUTS,
+                  resolutions=tuple(RESOLUTIONS),
+                  citation="Villone (2019), section 4.1 (quasi-steady migration)")
 
 
 def trajectory(beta, ca, start=START_FRACTION, y=None, z=None, end=STOP_FRACTION, resolution="coarse", step=0.15,

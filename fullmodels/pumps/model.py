@@ -29,7 +29,13 @@ import numpy as np
 
 from problems import pumps as pump_problem
 
+from ..model_spec import ModelSpec
 from .kinematics import UM, GearKinematics, PeristalticKinematics
+
+# Version of the model's results: part of the key of every campaign record (the spec ``MODEL``).
+# Bump it when a change of the physics or numerics changes results (docs/pumps.md, "Model
+# version"); refactors that give the same numbers keep it.
+MODEL_VERSION = "pumps-1.0.0"
 
 #: Target element edge length per resolution level (m). sigma1 = a/sqrt(pi) = 0.846 µm for a = 1.5 µm,
 #: so sigma1/h = 0.56 (coarse), 0.85 (medium), 1.13 (fine), 1.41 (xfine).
@@ -322,6 +328,20 @@ def run_point(params: dict) -> dict:
     """
     rec = run_pump({k: v for k, v in params.items() if k != "keep_field"})
     return {k: v for k, v in rec.items() if not k.startswith("_")}
+
+
+OUTPUTS = {
+    "Q_over_a3omega": ("1", "period-averaged flow rate Q/(a^3 omega)"),
+    "efficiency": ("1", "6 |<Q*>| / <sum |F*| |V*|> (Liu, Maxey & Karniadakis 2004, section 3)"),
+    "F1max": ("1", "peak force on a bead along x1 over 6 pi mu omega a^2"),
+    "F2max": ("1", "peak force on a bead along x2 over 6 pi mu omega a^2"),
+    "Q_m3_per_s": ("m^3/s", "period-averaged flow rate"),
+    "wall_time_s": ("s", "wall time of the point"),
+}
+# the declaration campaigns run (fullmodels.model_spec)
+MODEL = ModelSpec("pumps", MODEL_VERSION, run_point, pump_problem.PARAMETERS, OUTPUTS,
+                  resolutions=tuple(RESOLUTIONS),
+                  citation="Liu, Maxey & Karniadakis (2004), sections 3-4")
 
 
 def sweep_widths(params, widths, on_width=None):
