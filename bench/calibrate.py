@@ -24,12 +24,13 @@ import time
 
 def _throughput(n, cost, mode, tmp):
     from calibration.campaign import Campaign, run_campaign
+    from calibration.toy_models import TOY_PUMP
 
     pts = [{"width_over_a": 2.0 + 0.5 * i} for i in range(n)]
     out = {}
     for label, kw in (("local, 1 worker", {"workers": 1}), ("local, 2 workers", {"workers": 2}),
                       ("dask LocalCluster, 2 workers", {"dask_local": 2})):
-        c = Campaign("bench", "calibration.toy_models:analytic_pump", pts,
+        c = Campaign("bench", TOY_PUMP, pts,
                      resolution={mode: cost, "bench": label})
         d = os.path.join(tmp, label.replace(" ", "_").replace(",", ""))
         t0 = time.perf_counter()

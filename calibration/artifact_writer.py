@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rom._version import __version__
+from rom import __version__
 from rom.artifact import (CONTENT_KEY, FORMAT_VERSION, artifact_paths, content_sha256,
                           sha256_file)
 from rom.artifact_schema import check_arrays, check_metadata
@@ -42,7 +42,7 @@ def stale_temp_files(folder):
     return out
 
 
-def _atomic_write_bytes(path, write):
+def atomic_write_bytes(path, write):
     """Call ``write(fileobj)`` on a temp file in ``path``'s directory, fsync, ``os.replace``."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -73,7 +73,7 @@ def _atomic_write_bytes(path, write):
 
 def atomic_write_json(path, obj):
     data = (json.dumps(obj, indent=1, sort_keys=False, allow_nan=False) + "\n").encode("utf-8")
-    _atomic_write_bytes(path, lambda f: f.write(data))
+    atomic_write_bytes(path, lambda f: f.write(data))
 
 
 def _plain_arrays(arrays):
@@ -87,11 +87,46 @@ def _plain_arrays(arrays):
     return clean
 
 
+# the date of every member of the .npz zip: np.savez stamps the current time, which would make
+# two writes of the same arrays differ (a refit must reproduce a shipped artifact byte for byte)
+ZIP_DATE = (1980, 1, 1, 0, 0, 0)
+
+
+def _write_npz(f, arrays):
+    """What ``np.savez`` writes (one ``NAME.npy`` member per array, stored), with fixed member
+    dates and ``allow_pickle=False``."""
+    import zipfile
+
+    with zipfile.ZipFile(f, mode="w", compression=zipfile.ZIP_STORED, allowZip64=True) as zf:
+        for name, a in arrays.items():
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=ZIP_DATE)
+            info.external_attr = 0o600 << 16
+            with zf.open(info, "w", force_zip64=True) as member:
+                np.lib.format.write_array(member, np.asanyarray(a), allow_pickle=False)
+
+
 def atomic_write_npz(path, arrays):
-    """``np.savez`` of plain numeric/bool/str arrays; object arrays are refused (no pickle)."""
+    """An ``.npz`` of plain numeric/bool/str arrays, the same bytes for the same arrays (fixed zip
+    dates); object arrays are refused (no pickle)."""
     clean = _plain_arrays(arrays)
-    _atomic_write_bytes(path, lambda f: np.savez(f, **clean))
+    atomic_write_bytes(path, lambda f: _write_npz(f, clean))
     return clean
+
+
+def creation_time():
+    """ISO-8601 UTC time stamped into artifacts: now, or ``$SOURCE_DATE_EPOCH`` when set (the
+    reproducible-builds convention, https://reproducible-builds.org/specs/source-date-epoch/),
+    so that a refit can reproduce a shipped artifact byte for byte."""
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    if epoch:
+        try:
+            t = _dt.datetime.fromtimestamp(int(epoch), _dt.timezone.utc)
+        except (ValueError, OverflowError, OSError):
+            raise ValueError(f"SOURCE_DATE_EPOCH = {epoch!r} is not a Unix time in seconds") \
+                from None
+    else:
+        t = _dt.datetime.now(_dt.timezone.utc)
+    return t.isoformat(timespec="seconds")
 
 
 def seal(meta):
@@ -147,7 +182,7 @@ def write_artifact(path, *, name, kind, model, model_version, domain, arrays, fi
         "campaign_hash": campaign_hash,
         "package_version": __version__,
         "fit_errors": {k: float(v) for k, v in fit_errors.items()},
-        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "created": creation_time(),
         "npz_sha256": "0" * 64,  # set once the .npz is on disk
         "arrays": {k: [list(a.shape), str(a.dtype)] for k, a in clean.items()},
         "params": to_jsonable(params or {}),

@@ -1,9 +1,11 @@
 """Calibration campaigns: run a full model over a plan, one atomic record per point, resumable.
 
-A :class:`Campaign` is (model entry point ``"module:function"``, model version, points,
-resolution). Each point is one pure call ``fn(params)`` -- or ``fn(params, resolution=...)``
-when the campaign has a resolution -- returning a dict of JSON scalars (numbers, strings,
-booleans, short lists) and numpy arrays.
+A :class:`Campaign` is (model spec, points, resolution, optional point adapter): the model is the
+:class:`~fullmodels.model_spec.ModelSpec` object a full model exports (``fullmodels.migration.MODEL``),
+never an import string. Each point is one pure call ``model.run(params, resolution)`` returning a
+dict of JSON scalars (numbers, strings, booleans, short lists) and numpy arrays. A
+:class:`PointAdapter` maps a campaign's point to the model's parameters (the pump campaigns'
+``width_over_a`` to an SI width, radius and frequency) and may add derived outputs.
 
 Layout on disk (``out``)::
 
@@ -11,14 +13,17 @@ Layout on disk (``out``)::
     out/records/KEY.json       one finished point: params, scalar outputs, array inventory
     out/records/KEY.npz        its arrays, if any (written before the JSON, checksummed in it)
 
-``KEY`` is a content hash of (params, model entry point, model version, resolution)
+``KEY`` is a content hash of (the model's parameters, model name, model version, resolution)
 (:func:`point_key`), so the same point at the same resolution of the same model version is
-computed once, whatever plan asked for it. A record exists iff its JSON exists: files are
-written to a temp name in the same directory, fsync'ed and renamed (``os.replace``). A campaign
-killed at any moment (SIGKILL included) loses at most the points in flight; ``resume=True``
-removes the ``.tmp-*`` leftovers of dead writers and skips the keys already on disk. Records are
-written by the coordinating process, so workers (local processes or dask workers) need no shared
-filesystem.
+computed once, whatever plan asked for it. Records of earlier releases were keyed by an entry-point
+string (``"calibration.campaign_migration:run_point"``); a campaign that declares those strings
+(``legacy_models``) re-keys such records in place the first time it meets them
+(:func:`migrate_legacy_records`), so kept records stay valid. A record exists iff its JSON exists:
+files are written to a temp name in the same directory, fsync'ed and renamed (``os.replace``). A
+campaign killed at any moment (SIGKILL included) loses at most the points in flight;
+``resume=True`` removes the ``.tmp-*`` leftovers of dead writers and skips the keys already on
+disk. Records are written by the coordinating process, so workers (local processes or dask
+workers) need no shared filesystem.
 
 One run per folder: the run holds the exclusive lock of ``out``
 (:mod:`calibration.folder_lock`; the kernel drops it when the process dies) from before it
@@ -39,7 +44,6 @@ existing dask.distributed scheduler, ``dask_local=N`` a dask ``LocalCluster`` of
 worker processes (``pip install partrom[distributed]``). Progress goes to stderr, only on a TTY.
 """
 import hashlib
-import importlib
 import json
 import os
 import sys
@@ -49,43 +53,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .artifact_writer import atomic_write_json, atomic_write_npz, stale_temp_files, to_jsonable
+from fullmodels.model_spec import ModelSpec
+
+from .artifact_writer import (atomic_write_bytes, atomic_write_json, atomic_write_npz,
+                              stale_temp_files, to_jsonable)
 from .folder_lock import FolderLocked, close_inherited, folder_lock  # noqa: F401 (re-exported)
 
 CAMPAIGN_FILE = "campaign.json"
 RECORDS_DIR = "records"
-
-
-def import_entry_point(entry):
-    """``"package.module:function"`` -> the callable."""
-    if not isinstance(entry, str) or entry.count(":") != 1:
-        raise ValueError(f"entry point {entry!r} must look like 'package.module:function'")
-    mod, fn = entry.split(":")
-    try:
-        module = importlib.import_module(mod)
-    except ImportError as exc:
-        raise ValueError(f"entry point {entry!r}: cannot import module {mod!r} ({exc})") from None
-    try:
-        obj = module
-        for part in fn.split("."):
-            obj = getattr(obj, part)
-    except AttributeError:
-        raise ValueError(f"entry point {entry!r}: module {mod!r} has no {fn!r}") from None
-    if not callable(obj):
-        raise ValueError(f"entry point {entry!r} is not callable")
-    return obj
-
-
-def model_version_of(entry):
-    """The version a model declares: ``fn.model_version`` or its module's ``MODEL_VERSION``."""
-    fn = import_entry_point(entry)
-    v = getattr(fn, "model_version", None)
-    if v is None:
-        v = getattr(sys.modules[fn.__module__], "MODEL_VERSION", None)
-    if v is None:
-        raise ValueError(f"model {entry!r} declares no version: set {fn.__name__}.model_version "
-                         f"or MODEL_VERSION in its module, or pass model_version explicitly")
-    return str(v)
 
 
 def _canonical(obj):
@@ -93,30 +68,62 @@ def _canonical(obj):
 
 
 def point_key(params, model, model_version, resolution=None):
-    """Content hash (24 hex) of the point: canonical JSON of params (floats by ``repr``, exact),
-    model entry point, model version and resolution."""
+    """Content hash (24 hex) of the point: canonical JSON of the model's params (floats by
+    ``repr``, exact), model name, model version and resolution."""
     blob = _canonical({"params": params, "model": model, "model_version": str(model_version),
                        "resolution": resolution})
     return hashlib.sha256(blob.encode("utf-8")).hexdigest()[:24]
 
 
+class PointAdapter:
+    """Campaign point -> the model's parameters, and the model's outputs -> the record's (both the
+    identity here). Subclasses are module-level classes (picklable: workers receive them)."""
+
+    def to_model(self, point):
+        return dict(point)
+
+    def outputs(self, outputs):
+        return outputs
+
+
+_IDENTITY = PointAdapter()
+
+
 @dataclass(frozen=True)
 class Campaign:
-    """What to run. ``points`` is a list of ``{name: float}`` dicts (see :mod:`calibration.plans`)."""
+    """What to run. ``points`` is a list of ``{name: float}`` dicts (see :mod:`calibration.plans`);
+    ``model_version`` defaults to the model's own (an older one selects the records it was run
+    with, for a refit); ``legacy_models``: the entry-point strings of earlier releases whose
+    records are this campaign's (:func:`migrate_legacy_records`)."""
 
     name: str
-    model: str
+    model: ModelSpec
     points: tuple
-    model_version: str = None
     resolution: object = None
+    adapter: PointAdapter = None
+    model_version: str = None
+    legacy_models: tuple = ()
 
     def __post_init__(self):
+        if not isinstance(self.model, ModelSpec):
+            raise TypeError(f"campaign {self.name!r}: model must be a fullmodels.model_spec."
+                            f"ModelSpec, not {type(self.model).__name__}")
         object.__setattr__(self, "points", tuple(to_jsonable(dict(p)) for p in self.points))
+        if self.adapter is None:
+            object.__setattr__(self, "adapter", _IDENTITY)
         if self.model_version is None:
-            object.__setattr__(self, "model_version", model_version_of(self.model))
+            object.__setattr__(self, "model_version", self.model.version)
+
+    def model_params(self, point):
+        return to_jsonable(self.adapter.to_model(dict(point)))
+
+    def key_of(self, point, model_version=None, resolution=None):
+        version = self.model_version if model_version is None else model_version
+        res = self.resolution if resolution is None else resolution
+        return point_key(self.model_params(point), self.model.name, version, res)
 
     def keys(self):
-        return [point_key(p, self.model, self.model_version, self.resolution) for p in self.points]
+        return [self.key_of(p) for p in self.points]
 
 
 @dataclass
@@ -145,22 +152,18 @@ class CampaignResult:
 
 
 # --------------------------------------------------------------------------- point execution
-_FN_CACHE = {}
-
-
-def evaluate_point(model, params, resolution=None):
-    """Run one point (in whatever process this is called); returns (outputs, seconds, worker).
+def evaluate_point(model, params, resolution=None, adapter=None):
+    """Run one point of ``model`` (a ModelSpec) at campaign point ``params`` (in whatever process
+    this is called); returns (outputs, seconds, worker).
 
     Used by every executor; importable so that process pools and dask workers can call it.
     """
-    fn = _FN_CACHE.get(model)
-    if fn is None:
-        fn = _FN_CACHE[model] = import_entry_point(model)
+    adapter = _IDENTITY if adapter is None else adapter
     t0 = time.perf_counter()
-    out = fn(dict(params)) if resolution is None else fn(dict(params), resolution=resolution)
+    out = adapter.outputs(model.run(adapter.to_model(dict(params)), resolution))
     dt = time.perf_counter() - t0
     if not isinstance(out, dict):
-        raise TypeError(f"model {model!r} returned {type(out).__name__}, expected a dict")
+        raise TypeError(f"model {model.name!r} returned {type(out).__name__}, expected a dict")
     return out, dt, f"{os.uname().nodename}:{os.getpid()}"
 
 
@@ -182,10 +185,12 @@ def write_record(records_dir, key, params, outputs, campaign, elapsed, worker):
     """Atomically write one record (npz first, then the JSON that commits it)."""
     scalars, arrays = _split_outputs(outputs)
     rec = {"key": key, "params": params, "outputs": scalars,
-           "model": campaign.model, "model_version": campaign.model_version,
+           "model": campaign.model.name, "model_version": campaign.model_version,
            "resolution": to_jsonable(campaign.resolution), "elapsed_s": float(elapsed),
            "worker": worker, "finished": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
            "arrays": {}, "npz_sha256": None}
+    if campaign.adapter is not _IDENTITY:
+        rec["model_params"] = campaign.model_params(params)
     if arrays:
         from rom.artifact import sha256_file
 
@@ -272,14 +277,89 @@ class _Progress:
             sys.stderr.flush()
 
 
+# --------------------------------------------------------------------------- legacy records
+def _legacy(doc, campaign):
+    return isinstance(doc, dict) and doc.get("model") in campaign.legacy_models
+
+
+def migrate_legacy_records(out, campaign):
+    """Re-key, in place, the records (and the ``campaign.json``) of ``out`` that an earlier release
+    keyed by one of ``campaign.legacy_models`` (entry-point strings): the new key is
+    :func:`point_key` of the record's own params, model version and resolution under the model's
+    name. Each record is moved by writing its npz and then its JSON under the new key before the
+    old files go, so a kill at any moment leaves the old record, the new one, or both (the next
+    call removes the old one). Outputs and arrays are untouched. Returns the number of records
+    re-keyed. The caller holds the folder's lock."""
+    out = Path(out)
+    rdir = out / RECORDS_DIR
+    n = 0
+    for path in sorted(rdir.glob("*.json")) if rdir.exists() else ():
+        if path.name.startswith(".tmp-"):
+            continue
+        try:
+            rec = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+            continue  # _prepare sets unreadable records aside
+        if not _legacy(rec, campaign):
+            continue
+        old_key, old_model = rec["key"], rec["model"]
+        key = campaign.key_of(rec["params"], rec["model_version"], rec.get("resolution"))
+        new_json = rdir / f"{key}.json"
+        if not new_json.exists():
+            old_npz = path.with_suffix(".npz")
+            if rec.get("arrays") and old_npz.exists():
+                data = old_npz.read_bytes()
+                atomic_write_bytes(rdir / f"{key}.npz", lambda f: f.write(data))
+            rec = {**rec, "key": key, "model": campaign.model.name,
+                   "migrated_from": {"key": old_key, "model": old_model}}
+            if campaign.adapter is not _IDENTITY:
+                rec["model_params"] = campaign.model_params(rec["params"])
+            atomic_write_json(new_json, rec)
+            n += 1
+        path.unlink()
+        if path.with_suffix(".npz").exists():
+            path.with_suffix(".npz").unlink()
+    manifest_path = out / CAMPAIGN_FILE
+    try:
+        old = json.loads(manifest_path.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError):
+        old = None
+    if _legacy(old, campaign):
+        keys = [campaign.key_of(p, old["model_version"], old.get("resolution"))
+                for p in old.get("points", [])]
+        atomic_write_json(manifest_path, {**old, "model": campaign.model.name, "keys": keys,
+                                          "migrated_from": {"model": old["model"]}})
+    return n
+
+
+def read_manifest(out):
+    """The ``campaign.json`` of ``out`` (dict), or None if there is none or it is unreadable."""
+    try:
+        return json.loads((Path(out) / CAMPAIGN_FILE).read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError):
+        return None
+
+
+def records_model(records):
+    """(model name, model version) shared by ``records``; ``ValueError`` if they differ (a fit
+    never mixes model versions)."""
+    found = {(r.meta.get("model"), str(r.meta.get("model_version"))) for r in records}
+    if len(found) != 1:
+        raise ValueError(f"records of {len(found)} different models or versions: "
+                         f"{sorted(found, key=str)[:4]}")
+    return found.pop()
+
+
 # --------------------------------------------------------------------------- campaign runner
 def _prepare(campaign, out, resume):
     out = Path(out)
     rdir = out / RECORDS_DIR
     rdir.mkdir(parents=True, exist_ok=True)
     manifest_path = out / CAMPAIGN_FILE
+    if resume:
+        migrate_legacy_records(out, campaign)
     keys = campaign.keys()
-    manifest = {"name": campaign.name, "model": campaign.model,
+    manifest = {"name": campaign.name, "model": campaign.model.name,
                 "model_version": campaign.model_version,
                 "resolution": to_jsonable(campaign.resolution), "n_points": len(keys), "keys": keys,
                 "points": list(campaign.points)}
@@ -292,12 +372,12 @@ def _prepare(campaign, out, resume):
             raise ValueError(f"{str(out)!r} already holds campaign {old.get('name')!r}; pass "
                              f"resume=True (--resume) to continue it or choose another directory")
         if old is not None and (old.get("model"), old.get("model_version"), old.get("resolution")) \
-                != (campaign.model, campaign.model_version, manifest["resolution"]):
+                != (campaign.model.name, campaign.model_version, manifest["resolution"]):
             raise ValueError(
                 f"{str(out)!r} holds campaign {old.get('name')!r} of model {old.get('model')} "
                 f"version {old.get('model_version')} at resolution {old.get('resolution')!r}; "
-                f"it cannot be resumed as {campaign.model} version {campaign.model_version} at "
-                f"{campaign.resolution!r}")
+                f"it cannot be resumed as {campaign.model.name} version "
+                f"{campaign.model_version} at {campaign.resolution!r}")
     elif not resume and any(rdir.glob("*.json")):
         raise ValueError(f"{str(rdir)!r} already holds records; pass resume=True (--resume)")
     # leftovers of writes interrupted mid-way are never records: remove those of dead writers
@@ -422,7 +502,8 @@ def _run_locked(campaign, out, workers, scheduler, dask_local, resume, progress,
                 ready()
                 for key, params in todo:
                     try:
-                        res = evaluate_point(campaign.model, params, campaign.resolution)
+                        res = evaluate_point(campaign.model, params, campaign.resolution,
+                                             campaign.adapter)
                     except Exception as exc:  # the model's failure is a record of failure
                         finish(key, params, error=exc)
                     else:
@@ -515,7 +596,8 @@ def _run_pool(todo, campaign, finish, workers, max_in_flight, ready, stop):
 
     def submit_next():
         for key, params in it:
-            fut = pool.submit(evaluate_point, campaign.model, params, campaign.resolution)
+            fut = pool.submit(evaluate_point, campaign.model, params, campaign.resolution,
+                              campaign.adapter)
             pending[fut] = (key, params)
             return True
         return False
@@ -562,8 +644,8 @@ def _run_pool(todo, campaign, finish, workers, max_in_flight, ready, stop):
 
 
 def _warm(model):
-    import_entry_point(model)
-    return True
+    # unpickling the spec imported the model's package on the worker
+    return model.name
 
 
 def _dask():
@@ -609,7 +691,7 @@ def _run_dask(todo, campaign, finish, scheduler, dask_local, max_in_flight, timi
         def submit_next():
             for key, params in it:
                 fut = client.submit(evaluate_point, campaign.model, params, campaign.resolution,
-                                    pure=False)
+                                    campaign.adapter, pure=False)
                 meta[fut.key] = (key, params, fut)
                 ac.add(fut)
                 return True

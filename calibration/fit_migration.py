@@ -513,9 +513,12 @@ def focus_power_laws(table, beta_range, ca_range, n=5, v_y=None):
 
 
 def records_to_arrays(records):
-    """Records with params beta, ca, y, z and outputs v_y, v_z -> dict of arrays."""
+    """Records with params beta, ca, y, z and outputs v_y, v_z -> dict of arrays, in the order of
+    (beta, ca, y, z): the cross-validation folds then depend on the points only, not on how the
+    records were keyed or listed."""
     cols = {k: [] for k in ("y", "z", "beta", "ca", "v_y", "v_z")}
-    for r in records:
+    order = ("beta", "ca", "y", "z")
+    for r in sorted(records, key=lambda r: tuple(float(r.params[k]) for k in order)):
         for k in ("y", "z", "beta", "ca"):
             cols[k].append(float(r.params[k]))
         for k in ("v_y", "v_z"):
@@ -531,15 +534,16 @@ def fit_campaign(records, out, spec, **hyper):
 
     ``hyper`` may hold ``surface`` and ``table`` dicts of constructor arguments.
     """
-    from .campaign import records_hash
+    from .campaign import records_hash, records_model
 
+    model, version = records_model(records)
     a = records_to_arrays(records)
     surface = MigrationSurfaceFit(**hyper.get("surface", {})).fit(
         a["y"], a["z"], a["beta"], a["ca"], a["v_y"], a["v_z"])
     table = FocusTableFit(**hyper.get("table", {})).fit(
         surface.model_().v_y, surface.beta_range_, surface.ca_range_)
     return write_migration_artifact(out, surface, table, name=spec.artifact_name,
-                                    model=spec.model, model_version=spec.model_version,
+                                    model=model, model_version=version,
                                     campaign_hash=records_hash(records))
 
 

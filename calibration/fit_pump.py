@@ -96,15 +96,16 @@ def fit_campaign(records, out, spec, **hyper):
     ``hyper``: ``degree``, ``outputs`` (names to fit; default every numeric output),
     ``design``, ``fixed_geometry``.
     """
-    from .campaign import records_hash
+    from .campaign import records_hash, records_model
 
+    model, version = records_model(records)
     x = np.array([float(r.params["width_over_a"]) for r in records])
     names = hyper.get("outputs") or sorted(
         k for k, v in records[0].outputs.items() if isinstance(v, (int, float)))
     ys = {k: np.array([float(r.outputs[k]) for r in records]) for k in names}
     fit = PumpCorrelationFit(degree=hyper.get("degree", 3)).fit(x, **ys)
-    return write_pump_artifact(out, fit, name=spec.artifact_name, model=spec.model,
-                               model_version=spec.model_version,
+    return write_pump_artifact(out, fit, name=spec.artifact_name, model=model,
+                               model_version=version,
                                campaign_hash=records_hash(records),
                                design=hyper.get("design", spec.artifact_name),
                                fixed_geometry=hyper.get("fixed_geometry"))

@@ -1,18 +1,19 @@
 """Campaign registry: name -> what ``partrom calibrate NAME`` / ``partrom validate NAME`` run.
 
-A :class:`CampaignSpec` ties together a full-model entry point (``"module:function"``, a pure
-``run_point(params) -> dict``), its parameter domain, named plans (``quick``, ``default``: a
-zero-argument callable returning the points, plus the resolution passed to the model), the
-fitter that turns records into an artifact, and the surrogate evaluator that ``validate``
-compares with fresh full-model runs.
+A :class:`CampaignSpec` ties together the full model it runs (the
+:class:`~fullmodels.model_spec.ModelSpec` object the model exports, e.g.
+``fullmodels.migration.MODEL``), an optional point adapter, its parameter domain, named plans
+(``quick``, ``default``: a zero-argument callable returning the points, plus the resolution
+passed to the model), the fitter that turns records into an artifact, and the surrogate
+evaluator that ``validate`` compares with fresh full-model runs -- all of them objects, none an
+import string.
 
 The physical campaigns (``migration``, ``pump-peristaltic``, ``pump-gear``) are registered by
-:mod:`calibration.campaign_migration` and :mod:`calibration.campaign_pumps` as soon as the
-full-model entry points they name exist (see docs/surrogates.md, "Plugging a full model in");
-until then :func:`get` reports that plainly. Extra modules that register
-campaigns on import can be named in ``$PARTROM_CAMPAIGN_PLUGINS`` (comma-separated); the tests
-use ``calibration.toy_models``. ``PARTROM_BUILTIN_CAMPAIGNS=0`` skips the physical campaigns
-(tests that must never start a full model).
+:mod:`calibration.campaign_migration` and :mod:`calibration.campaign_pumps` (see
+docs/surrogates.md, "Plugging a full model in"). Extra modules that register campaigns on import
+can be named in ``$PARTROM_CAMPAIGN_PLUGINS`` (comma-separated); the tests use
+``calibration.toy_models``. ``PARTROM_BUILTIN_CAMPAIGNS=0`` skips the physical campaigns (tests
+that must never import a full model).
 """
 import importlib
 import os
@@ -20,19 +21,8 @@ from dataclasses import dataclass, field
 
 PLUGINS_ENV = "PARTROM_CAMPAIGN_PLUGINS"
 BUILTIN_ENV = "PARTROM_BUILTIN_CAMPAIGNS"  # "0": do not register the physical campaigns
-# campaigns the project plans, and the package whose entry point they wait for
-PLANNED = {
-    "migration": "fullmodels.migration",
-    "pump-peristaltic": "fullmodels.pumps",
-    "pump-gear": "fullmodels.pumps",
-}
-# modules (in calibration: fullmodels imports nothing of ours) that register the physical
-# campaigns when their full-model entry points exist
+# modules (in calibration: fullmodels imports nothing of ours) that register the physical campaigns
 BUILTIN_PROVIDERS = ("calibration.campaign_migration", "calibration.campaign_pumps")
-
-
-class CampaignNotAvailable(RuntimeError):
-    """A planned campaign whose full-model entry point does not exist yet (exit 1)."""
 
 
 class FitError(RuntimeError):
@@ -52,28 +42,22 @@ class PlanChoice:
 @dataclass(frozen=True)
 class CampaignSpec:
     name: str
-    model: str                    # "module:function" run_point(params[, resolution=]) -> dict
+    model: object                 # fullmodels.model_spec.ModelSpec
     domain: object                # calibration.plans.Domain
     plans: dict                   # {"quick": PlanChoice, "default": PlanChoice}
-    fitter: str                   # "module:function"(records, out, spec, **fit_hyper) -> path
-    surrogate: str                # "module:function"(artifact, params) -> {output: value}
+    fitter: object                # fitter(records, out, spec, **fit_hyper) -> artifact json path
+    surrogate: object             # surrogate(artifact, params) -> {output: value}
     holdout: object               # callable(n, seed) -> fresh param dicts inside the domain
     compare: tuple                # outputs compared by validate (as one vector)
     artifact_name: str
-    model_version: str = None     # None: read from the model (fn.model_version / MODEL_VERSION)
+    adapter: object = None        # calibration.campaign.PointAdapter (None: the identity)
+    legacy_models: tuple = ()     # entry-point strings that keyed this campaign's old records
     fit_hyper: dict = field(default_factory=dict)
     tolerance_key: str = None     # fit_errors metric validate compares with
     tolerance_factor: float = 2.0
-    error_scale: str = None       # "module:function"(artifact) -> the scale the tolerance is
-                                  # relative to (None: each point's own |full|)
+    error_scale: object = None    # error_scale(artifact) -> the scale the tolerance is relative
+                                  # to (None: each point's own |full|)
     description: str = ""
-
-    def resolved_version(self):
-        if self.model_version is not None:
-            return str(self.model_version)
-        from .campaign import model_version_of
-
-        return model_version_of(self.model)
 
 
 _REGISTRY = {}
@@ -82,8 +66,17 @@ _LOADED = False
 
 def register(spec, replace=False):
     """Add ``spec`` under ``spec.name`` (``replace=True`` to overwrite)."""
+    from fullmodels.model_spec import ModelSpec
+
     if spec.name in _REGISTRY and not replace:
         raise ValueError(f"campaign {spec.name!r} is already registered")
+    if not isinstance(spec.model, ModelSpec):
+        raise TypeError(f"campaign {spec.name!r}: model must be a fullmodels.model_spec.ModelSpec, "
+                        f"not {type(spec.model).__name__}")
+    for role in ("fitter", "surrogate", "holdout"):
+        if not callable(getattr(spec, role)):
+            raise TypeError(f"campaign {spec.name!r}: {role} must be callable (a function, not "
+                            f"an import string)")
     for p in ("quick", "default"):
         if p not in spec.plans:
             raise ValueError(f"campaign {spec.name!r} must define plans 'quick' and 'default'")
@@ -114,47 +107,50 @@ def names():
 
 
 def get(name):
-    """The spec of ``name``; raises :class:`CampaignNotAvailable` for a planned campaign not
-    yet provided, ``ValueError`` (listing the valid names) for an unknown one."""
+    """The spec of ``name``; ``ValueError`` (listing the valid names) for an unknown one."""
     load_plugins()
     spec = _REGISTRY.get(name)
     if spec is not None:
         return spec
-    if name in PLANNED:
-        raise CampaignNotAvailable(
-            f"campaign {name!r} is not available yet: its full-model entry point "
-            f"({PLANNED[name]}) is not registered; nothing to calibrate")
-    valid = sorted(set(_REGISTRY) | set(PLANNED))
-    raise ValueError(f"unknown campaign {name!r}; valid names: {', '.join(valid)}")
+    raise ValueError(f"unknown campaign {name!r}; valid names: {', '.join(sorted(_REGISTRY))}")
 
 
 def artifact_kind(spec):
     """The artifact kind the campaign's fitter writes (its module's ``KIND``), or None."""
     import sys
 
-    from .campaign import import_entry_point
-
-    fitter = import_entry_point(spec.fitter)
-    return getattr(sys.modules[fitter.__module__], "KIND", None)
+    return getattr(sys.modules[spec.fitter.__module__], "KIND", None)
 
 
-def build_campaign(spec, plan):
+def build_campaign(spec, plan, model_version=None):
+    """The campaign of ``spec`` with ``plan``; ``model_version`` (default: the model's own)
+    selects older records, for :func:`refit`."""
     from .campaign import Campaign
 
     if plan not in spec.plans:
         raise ValueError(f"plan {plan!r}; valid plans for {spec.name}: {', '.join(sorted(spec.plans))}")
     choice = spec.plans[plan]
     return Campaign(f"{spec.name}/{plan}", spec.model, choice.points(),
-                    model_version=spec.resolved_version(), resolution=choice.resolution)
+                    resolution=choice.resolution, adapter=spec.adapter,
+                    model_version=model_version, legacy_models=spec.legacy_models)
+
+
+def _fit(spec, plan, records, out):
+    from pathlib import Path
+
+    hyper = {**spec.fit_hyper, **(spec.plans[plan].fit_hyper or {})}
+    try:
+        return Path(spec.fitter(records, Path(out), spec, **hyper))
+    except ValueError as exc:
+        raise FitError(f"the fit of {len(records)} records of {spec.name!r} failed: {exc}") \
+            from exc
 
 
 def calibrate(name, plan, out, workers=1, scheduler=None, dask_local=None, resume=False,
               progress=None):
     """Run campaign ``name`` with ``plan`` into ``out``/records and fit its artifact into
     ``out``. Returns (CampaignResult, artifact json path or None if points failed)."""
-    from pathlib import Path
-
-    from .campaign import import_entry_point, load_records, run_campaign
+    from .campaign import load_records, run_campaign
 
     spec = get(name)
     campaign = build_campaign(spec, plan)
@@ -162,15 +158,37 @@ def calibrate(name, plan, out, workers=1, scheduler=None, dask_local=None, resum
                           dask_local=dask_local, resume=resume, progress=progress)
     if not result.complete:
         return result, None
-    records = load_records(out, keys=set(result.keys))
-    fitter = import_entry_point(spec.fitter)
-    hyper = {**spec.fit_hyper, **(spec.plans[plan].fit_hyper or {})}
-    try:
-        path = fitter(records, Path(out), spec, **hyper)
-    except ValueError as exc:
-        raise FitError(f"the fit of {len(records)} records of {spec.name!r} failed: {exc}") \
-            from exc
-    return result, Path(path)
+    return result, _fit(spec, plan, load_records(out, keys=set(result.keys)), out)
+
+
+def refit(name, plan, out):
+    """Fit the artifact of ``name`` with ``plan`` from the records kept in ``out``, running no
+    model: at the model version those records were computed with (``out``/campaign.json), which
+    may be older than the model's (the artifact then carries the older version). Records of an
+    earlier release are re-keyed first (:func:`calibration.campaign.migrate_legacy_records`).
+    Returns (artifact json path, model version); :class:`FitError` if a point of the plan has
+    no record."""
+    from .campaign import folder_lock, load_records, migrate_legacy_records, read_manifest
+
+    spec = get(name)
+    with folder_lock(out):
+        migrate_legacy_records(out, build_campaign(spec, plan))
+        manifest = read_manifest(out)
+        if manifest is None:
+            raise FitError(f"{str(out)!r} holds no campaign (no readable campaign.json)")
+        if manifest.get("model") != spec.model.name:
+            raise FitError(f"{str(out)!r} holds records of model {manifest.get('model')!r}, not "
+                           f"{spec.model.name!r}")
+        version = str(manifest.get("model_version"))
+        campaign = build_campaign(spec, plan, model_version=version)
+        keys = set(campaign.keys())
+        records = load_records(out, keys=keys)
+        missing = len(keys) - len(records)
+        if missing:
+            raise FitError(f"{missing} of the {len(keys)} points of plan {plan!r} have no record "
+                           f"in {str(out)!r} at model version {version} (resolution "
+                           f"{campaign.resolution!r}); run them with --resume")
+        return _fit(spec, plan, records, out), version
 
 
 def validate(name, artifact, holdout, seed=0, out=None, workers=1, scheduler=None,
@@ -183,13 +201,14 @@ def validate(name, artifact, holdout, seed=0, out=None, workers=1, scheduler=Non
     ``rms_rel_error``, ``tolerance``, ``tolerance_metric`` (which of the two errors ``passed``
     compares with it), ``passed`` (and ``error_scale``, ``max_scaled_error``).
     """
+    import dataclasses
     import tempfile
 
     import numpy as np
 
     from rom.artifact import Artifact, load_artifact
 
-    from .campaign import Campaign, import_entry_point, load_records, run_campaign
+    from .campaign import load_records, run_campaign
 
     spec = get(name)
     if holdout < 1:
@@ -202,9 +221,8 @@ def validate(name, artifact, holdout, seed=0, out=None, workers=1, scheduler=Non
         raise ArtifactError(f"artifact {art.id} is of kind {art.kind!r}, expected {kind!r} "
                             f"for campaign {name!r}")
     points = spec.holdout(holdout, seed)
-    choice = spec.plans["quick"]
-    campaign = Campaign(f"{spec.name}/validate", spec.model, points,
-                        model_version=spec.resolved_version(), resolution=choice.resolution)
+    campaign = dataclasses.replace(build_campaign(spec, "quick"), name=f"{spec.name}/validate",
+                                   points=points)
     tmp = None
     if out is None:
         tmp = tempfile.TemporaryDirectory(prefix="partrom-validate-")
@@ -219,8 +237,8 @@ def validate(name, artifact, holdout, seed=0, out=None, workers=1, scheduler=Non
     finally:
         if tmp is not None:
             tmp.cleanup()
-    surrogate = import_entry_point(spec.surrogate)
-    scale = None if spec.error_scale is None else float(import_entry_point(spec.error_scale)(art))
+    surrogate = spec.surrogate
+    scale = None if spec.error_scale is None else float(spec.error_scale(art))
     rows, errs, scaled = [], [], []
     for key, params in zip(campaign.keys(), campaign.points):
         full = by_key[key].outputs

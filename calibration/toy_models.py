@@ -15,7 +15,10 @@ import time
 
 import numpy as np
 
+from fullmodels.model_spec import ModelSpec
+from problems.migration import PARAMETERS as MIGRATION_PARAMETERS
 from problems.migration import available_distance
+from problems.parameters import Parameter, ParameterTable
 
 MODEL_VERSION = "toy-1"
 POINT_SECONDS_ENV = "PARTROM_TOY_POINT_SECONDS"
@@ -52,13 +55,14 @@ def analytic_v_y(y, z, beta, ca):
     return -amp * d * np.sin(0.5 * np.pi * s) * (1.0 + 0.3 * t * t)
 
 
-def analytic_migration(params, resolution=None):
+def analytic_migration(params):
     """run_point for the toy migration campaign: params beta, ca, y, z -> v_y, v_z.
 
-    ``resolution`` = {"sleep": seconds} or {"spin": seconds} to make a point cost something
-    (campaign tests, benchmarks).
+    ``params["resolution"]`` = {"sleep": seconds} or {"spin": seconds} to make a point cost
+    something (campaign tests, benchmarks).
     Also returns a small array, to exercise the .npz half of records.
     """
+    resolution = params.get("resolution")
     _cost(resolution)
     b, c, y, z = (float(params[k]) for k in ("beta", "ca", "y", "z"))
     if resolution and resolution.get("fail_if_y_above") is not None \
@@ -69,7 +73,10 @@ def analytic_migration(params, resolution=None):
     return {"v_y": vy, "v_z": vz, "history": np.array([0.0, 0.5 * vy, vy])}
 
 
-analytic_migration.model_version = MODEL_VERSION
+TOY_MIGRATION = ModelSpec("toy-migration", MODEL_VERSION, analytic_migration,
+                          MIGRATION_PARAMETERS, {"v_y": ("u_mean", "synthetic"),
+                                                 "v_z": ("u_mean", "synthetic")},
+                          citation="none: a test stand-in")
 
 
 def analytic_pump_curves(x):
@@ -82,20 +89,24 @@ def analytic_pump_curves(x):
     return q, eff, force
 
 
-def analytic_pump(params, resolution=None):
+def analytic_pump(params):
     """run_point for the toy pump campaign: params width_over_a -> the three curves."""
-    _cost(resolution)
+    _cost(params.get("resolution"))
     q, eff, force = analytic_pump_curves(float(params["width_over_a"]))
     return {"Q_over_a3omega": float(q), "efficiency": float(eff),
             "force_coefficient": float(force)}
 
 
-analytic_pump.model_version = MODEL_VERSION
+TOY_PUMP = ModelSpec("toy-pump", MODEL_VERSION, analytic_pump,
+                     ParameterTable(Parameter("width_over_a", "1", 0.0, None, "W/a", lo_open=True)),
+                     {"Q_over_a3omega": ("1", "synthetic"), "efficiency": ("1", "synthetic"),
+                      "force_coefficient": ("1", "synthetic")},
+                     citation="none: a test stand-in")
 
 
 # --------------------------------------------------------------------------- test-only campaigns
 def _register():
-    from . import registry
+    from . import fit_migration, fit_pump, registry
     from .fit_migration import holdout_points, migration_plan
     from .plans import Dimension, Domain, latin_hypercube
 
@@ -112,14 +123,14 @@ def _register():
         # the corners of the (beta, ca) box, so that the fit interpolates
         return pts + migration_plan([0.1, 0.3], [1e-3, 0.1], n_pos, seed=99)
     registry.register(registry.CampaignSpec(
-        name="toy-migration", model="calibration.toy_models:analytic_migration",
+        name="toy-migration", model=TOY_MIGRATION,
+        legacy_models=("calibration.toy_models:analytic_migration",),
         domain=mig_domain,
         plans={"quick": registry.PlanChoice(lambda: toy_plan(16, 8), {"sleep": 0.0},
                                             "(16 Sobol + 4 corner) (beta, ca) x 8 positions"),
                "default": registry.PlanChoice(lambda: toy_plan(32, 16), {"sleep": 0.0},
                                               "(32 + 4) x 16")},
-        fitter="calibration.fit_migration:fit_campaign",
-        surrogate="calibration.fit_migration:surrogate",
+        fitter=fit_migration.fit_campaign, surrogate=fit_migration.surrogate,
         holdout=lambda n, seed: holdout_points(mig_domain, n, seed),
         compare=("v_y", "v_z"), artifact_name="toy-migration",
         fit_hyper={"surface": {"degree_params": 2}},
@@ -127,14 +138,14 @@ def _register():
         replace=True)
     pump_domain = Domain.of(Dimension("width_over_a", 2.0, 14.0, log=True))
     registry.register(registry.CampaignSpec(
-        name="toy-pump", model="calibration.toy_models:analytic_pump", domain=pump_domain,
+        name="toy-pump", model=TOY_PUMP, domain=pump_domain,
         plans={"quick": registry.PlanChoice(
                    lambda: [{"width_over_a": float(x)} for x in np.geomspace(2.0, 14.0, 12)],
                    {"sleep": 0.0}, "12 widths"),
                "default": registry.PlanChoice(
                    lambda: [{"width_over_a": float(x)} for x in np.geomspace(2.0, 14.0, 24)],
                    {"sleep": 0.0}, "24 widths")},
-        fitter="calibration.fit_pump:fit_campaign", surrogate="calibration.fit_pump:surrogate",
+        fitter=fit_pump.fit_campaign, surrogate=fit_pump.surrogate,
         holdout=lambda n, seed: latin_hypercube(pump_domain, n, seed=10_000 + seed),
         compare=("Q_over_a3omega",), artifact_name="toy-pump",
         fit_hyper={"degree": 6, "design": "peristaltic",

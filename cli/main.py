@@ -56,7 +56,7 @@ surrogates, references) in the source tree; --json prints one JSON object with s
 
 
 def build_parser():
-    from rom._version import __version__
+    from rom import __version__
 
     modules = commands.command_modules(commands)
     width = max(len(m.NAME) for m in modules) + 2

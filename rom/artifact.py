@@ -6,7 +6,7 @@ holds (keys are stable; new keys may be appended):
 ``format_version``  integer, :data:`FORMAT_VERSION` when written; a newer one is refused
 ``name``            artifact name, e.g. ``"migration"``, ``"pump-peristaltic"``
 ``kind``            evaluator family (``"migration_surface"``, ``"pump_correlation"``, ...)
-``model``           full-model entry point that produced the data (``"module:function"``)
+``model``           name of the full model that produced the data (its ``ModelSpec.name``)
 ``model_version``   version string of that model
 ``domain``          ``{input: {"lo": float, "hi": float, "units": str, "log": bool}}``
 ``campaign_hash``   hash of the campaign records the fit used

@@ -10,12 +10,18 @@ rom/artifacts/ to ship it. Execution: a local process pool (--workers N, default
 in-process), an existing dask scheduler (--scheduler ADDRESS) or a dask LocalCluster
 (--dask-local N); dask needs the 'distributed' extra. Progress on stderr when it is a terminal.
 
-Campaigns: migration, pump-peristaltic, pump-gear (available once their full models register
-them). Exit 0 when every point ran and the artifact was written, 1 otherwise."""
+--refit fits the artifact from the records already in OUT without running any model, at the
+model version they were computed with (campaign.json); when that is older than the model's, the
+artifact carries the older version and a warning says so. Records of earlier releases (keyed by
+an entry-point string) are re-keyed in place by --resume and --refit.
+
+Campaigns: migration, pump-peristaltic, pump-gear. Exit 0 when every point ran and the artifact
+was written, 1 otherwise."""
 EPILOG = """examples:
   partrom calibrate migration --plan quick --out runs/migration-quick --workers 2
   partrom calibrate pump-peristaltic --plan default --out runs/pp --dask-local 2
-  partrom calibrate migration --plan default --out runs/mig --resume   # continue after a kill"""
+  partrom calibrate migration --plan default --out runs/mig --resume   # continue after a kill
+  partrom calibrate migration --plan default --out campaigns/migration-default --refit"""
 
 
 def add_args(p):
@@ -30,6 +36,8 @@ def add_args(p):
     ex.add_argument("--scheduler", metavar="ADDRESS", help="dask.distributed scheduler address")
     ex.add_argument("--dask-local", metavar="N", help="start a dask LocalCluster of N workers")
     p.add_argument("--resume", action="store_true", help="continue a campaign in OUT")
+    p.add_argument("--refit", action="store_true", help="fit the artifact from the records in "
+                   "OUT at their model version; run no model")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -80,11 +88,11 @@ def _run_locked(args, workers, dask_local):
     from calibration import registry
 
     try:
-        registry.get(args.name)
-    except registry.CampaignNotAvailable as exc:
-        fail(1, exc, args.json)
+        spec = registry.get(args.name)
     except ValueError as exc:
         raise UsageError(f"NAME: {exc}") from None
+    if args.refit:
+        return _refit(args, spec)
     from calibration.campaign import CampaignInterrupted
 
     try:
@@ -122,3 +130,37 @@ def _run_locked(args, workers, dask_local):
         else:
             print("no artifact: some points failed; rerun with --resume")
     return 0 if path is not None else 1
+
+
+def _refit(args, spec):
+    import sys
+
+    from calibration import registry
+    from cli import strict_json
+    from rom.artifact import load_artifact
+
+    from ..errors import UsageError
+    from ._design import fail
+
+    if args.resume:
+        raise UsageError("--refit runs no model: it cannot be combined with --resume")
+    try:
+        path, version = registry.refit(args.name, args.plan, args.out)
+    except registry.FitError as exc:
+        fail(1, exc, args.json)
+    art = load_artifact(path)
+    stale = version != spec.model.version
+    if stale:
+        print(f"warning: the records in {args.out} are of model version {version}, not the "
+              f"current {spec.model.version}: the artifact carries {version}", file=sys.stderr)
+    summary = {"name": args.name, "plan": args.plan, "out": str(args.out), "refit": True,
+               "model_version": version, "current_model_version": spec.model.version,
+               "artifact": str(path), "artifact_id": art.id, "fit_errors": art.fit_errors}
+    if args.json:
+        print(strict_json.dumps({"schema": "partrom.calibrate/1", **summary}))
+    else:
+        print(f"{args.name} ({args.plan}): artifact {art.id} refitted from the records in "
+              f"{args.out} (model version {version}), written to {path}")
+        for k, v in art.fit_errors.items():
+            print(f"  {k} = {v:.4g}")
+    return 0

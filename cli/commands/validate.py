@@ -39,8 +39,6 @@ def run(args):
 
     try:
         spec = registry.get(args.name)
-    except registry.CampaignNotAvailable as exc:
-        fail(1, exc, args.json)
     except ValueError as exc:
         raise UsageError(f"NAME: {exc}") from None
     try:

@@ -10,12 +10,12 @@ from pathlib import Path
 
 import pytest
 
-from calibration.campaign import (Campaign, load_records, point_key, read_record, records_hash,
-                                  run_campaign)
+from calibration.campaign import (Campaign, load_records, migrate_legacy_records, point_key,
+                                  read_record, records_hash, run_campaign)
 from calibration.plans import Dimension, Domain, sobol
+from calibration.toy_models import TOY_MIGRATION as MODEL
 
 REPO = Path(__file__).resolve().parents[2]
-MODEL = "calibration.toy_models:analytic_migration"
 DOMAIN = Domain.of(Dimension("beta", 0.1, 0.3, log=True), Dimension("ca", 1e-3, 0.1, log=True),
                    Dimension("y", 0.0, 0.3), Dimension("z", 0.0, 0.3))
 
@@ -31,11 +31,16 @@ def _values(records):
 
 def test_point_key_is_content_hash():
     p = {"beta": 0.1, "ca": 0.01, "y": 0.1, "z": 0.0}
-    k = point_key(p, MODEL, "1", {"n": 4})
-    assert k == point_key(dict(reversed(list(p.items()))), MODEL, "1", {"n": 4})  # order-free
-    assert k != point_key(p, MODEL, "2", {"n": 4})          # model version
-    assert k != point_key(p, MODEL, "1", {"n": 8})          # resolution
-    assert k != point_key({**p, "y": 0.1 + 1e-16}, MODEL, "1", {"n": 4})  # exact floats
+    name = MODEL.name
+    k = point_key(p, name, "1", {"n": 4})
+    assert k == point_key(dict(reversed(list(p.items()))), name, "1", {"n": 4})  # order-free
+    assert k != point_key(p, name, "2", {"n": 4})          # model version
+    assert k != point_key(p, name, "1", {"n": 8})          # resolution
+    assert k != point_key(p, "toy-pump", "1", {"n": 4})     # model
+    assert k != point_key({**p, "y": 0.1 + 1e-16}, name, "1", {"n": 4})  # exact floats
+    # the key of a campaign's point: the model's name and version, not a plan or an import path
+    c = _campaign(2)
+    assert c.keys()[0] == point_key(c.points[0], name, MODEL.version, c.resolution)
 
 
 def test_serial_records_and_resume_skips(tmp_path):
@@ -86,10 +91,11 @@ def test_kill_and_resume_matches_uninterrupted(tmp_path):
     helper.write_text(textwrap.dedent(f"""
         from calibration.campaign import Campaign
         from calibration.plans import Dimension, Domain, sobol
+        from calibration.toy_models import TOY_MIGRATION
         D = Domain.of(Dimension("beta", 0.1, 0.3, log=True), Dimension("ca", 1e-3, 0.1, log=True),
                       Dimension("y", 0.0, 0.3), Dimension("z", 0.0, 0.3))
         def campaign(n, sleep):
-            return Campaign("toy", {MODEL!r}, sobol(D, n, seed=3), resolution={{"sleep": sleep}})
+            return Campaign("toy", TOY_MIGRATION, sobol(D, n, seed=3), resolution={{"sleep": sleep}})
     """))
     env = {**os.environ, "PYTHONPATH": f"{tmp_path}{os.pathsep}{REPO}", "OMP_NUM_THREADS": "1"}
     proc = subprocess.Popen([sys.executable, "-c", script], env=env, start_new_session=True,
@@ -143,13 +149,56 @@ def test_dask_local_cluster_matches_local_pool(tmp_path):
     assert any("dask" not in x.meta["worker"] for x in b)  # worker recorded
 
 
-def test_bad_entry_points():
-    with pytest.raises(ValueError, match="module:function"):
-        Campaign("x", "no_colon", [])
-    with pytest.raises(ValueError, match="cannot import"):
-        Campaign("x", "no_such_module_xyz:f", [])
-    with pytest.raises(ValueError, match="has no"):
-        Campaign("x", "calibration.toy_models:nope", [])
+def test_a_campaign_runs_a_model_spec_not_an_import_string():
+    with pytest.raises(TypeError, match="ModelSpec"):
+        Campaign("x", "calibration.toy_models:analytic_migration", [])
+
+
+LEGACY = "calibration.toy_models:analytic_migration"
+
+
+def _make_legacy(folder, campaign):
+    """Rewrite the records and campaign.json of ``folder`` as the releases before the model specs
+    wrote them: keyed by an entry-point string, that string as the model."""
+    rdir = folder / "records"
+    for p in sorted(rdir.glob("*.json")):
+        rec = json.loads(p.read_text())
+        old = point_key(rec["params"], LEGACY, rec["model_version"], rec["resolution"])
+        if p.with_suffix(".npz").exists():
+            p.with_suffix(".npz").rename(rdir / f"{old}.npz")
+        p.unlink()
+        (rdir / f"{old}.json").write_text(json.dumps({**rec, "key": old, "model": LEGACY}))
+    m = json.loads((folder / "campaign.json").read_text())
+    m["keys"] = [point_key(pt, LEGACY, m["model_version"], m["resolution"]) for pt in m["points"]]
+    (folder / "campaign.json").write_text(json.dumps({**m, "model": LEGACY}))
+
+
+def test_legacy_records_are_rekeyed_and_reused(tmp_path):
+    """Records keyed by an entry-point string (earlier releases) are re-keyed in place by the
+    first resume: none is recomputed, outputs, arrays and the records' hash are unchanged."""
+    import dataclasses
+
+    c = _campaign(8)
+    run_campaign(c, tmp_path / "new", workers=0)
+    reference = load_records(tmp_path / "new")
+    old = tmp_path / "old"
+    run_campaign(c, old, workers=0)
+    _make_legacy(old, c)
+    legacy_keys = {p.stem for p in (old / "records").glob("*.json")}
+    assert legacy_keys.isdisjoint(c.keys())
+    # a campaign that does not declare the string leaves them alone (and refuses the folder)
+    with pytest.raises(ValueError, match="cannot be resumed"):
+        run_campaign(c, old, workers=0, resume=True)
+    assert {p.stem for p in (old / "records").glob("*.json")} == legacy_keys
+    c2 = dataclasses.replace(c, legacy_models=(LEGACY,))
+    r = run_campaign(c2, old, workers=0, resume=True)
+    assert r.ran == [] and sorted(r.skipped) == sorted(c.keys())
+    migrated = load_records(old)
+    assert _values(migrated) == _values(reference)
+    assert records_hash(migrated) == records_hash(reference)
+    assert {m.meta["migrated_from"]["key"] for m in migrated} == legacy_keys
+    assert json.loads((old / "campaign.json").read_text())["keys"] == c.keys()
+    assert migrate_legacy_records(old, c2) == 0  # idempotent
 
 
 def test_progress_only_when_enabled(capsys):

@@ -1,11 +1,11 @@
 """Every registered campaign is well formed (the campaign registry drives this test: a new
 campaign is checked without editing a list). No full model runs here: plans, domains, holdout
-points and the declared entry points are checked; tests/calibration/test_shipped_surrogates.py
+points and the declared model specs are checked; tests/calibration/test_shipped_surrogates.py
 runs the models (validation step)."""
 import pytest
 
 from calibration import registry
-from calibration.campaign import import_entry_point
+from fullmodels.model_spec import ModelSpec
 
 NAMES = registry.names()
 
@@ -26,7 +26,21 @@ def test_campaign_spec_is_consistent(name):
             assert spec.domain.contains({k: p[k] for k in spec.domain.names}), (name, plan, p)
     for p in spec.holdout(3, 0):
         assert spec.domain.contains({k: p[k] for k in spec.domain.names}), (name, p)
-    for entry in (spec.model, spec.fitter, spec.surrogate):
-        assert callable(import_entry_point(entry))
-    assert spec.resolved_version()
+    assert isinstance(spec.model, ModelSpec) and spec.model.version
+    assert callable(spec.model.run_point) and callable(spec.fitter) and callable(spec.surrogate)
+    for plan in ("quick", "default"):
+        res = spec.plans[plan].resolution
+        assert not isinstance(res, str) or not spec.model.resolutions or \
+            res in spec.model.resolutions, (name, plan, res)
+    # every parameter a plan point hands the model is one the model declares
+    declared = set(spec.model.parameters.names()) | {"design"}
+    for p in spec.plans["quick"].points()[:3]:
+        params = build_params(spec, p)
+        assert set(params) <= declared, (name, sorted(set(params) - declared))
     assert spec.compare and spec.tolerance_factor > 0
+
+
+def build_params(spec, point):
+    from calibration.campaign import PointAdapter
+
+    return (spec.adapter or PointAdapter()).to_model(point)

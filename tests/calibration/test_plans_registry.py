@@ -35,15 +35,7 @@ def test_grid_exact_ends_and_log_spacing():
         Dimension("x", 0.0, 1.0, log=True)
 
 
-def test_registry_planned_and_unknown(monkeypatch):
-    registry.names()  # load the providers first, then hide one campaign as if not provided
-    saved = registry._REGISTRY.pop("pump-gear", None)
-    try:
-        with pytest.raises(registry.CampaignNotAvailable, match="not available yet"):
-            registry.get("pump-gear")
-    finally:
-        if saved is not None:
-            registry._REGISTRY["pump-gear"] = saved
+def test_registry_unknown_name_lists_the_valid_ones():
     with pytest.raises(ValueError, match="valid names: .*pump-gear"):
         registry.get("nonsense")
 
@@ -65,10 +57,12 @@ def test_registry_toy_calibrate_and_validate(tmp_path):
     assert np.isfinite(rep["max_rel_error"])
 
 
-def test_physical_campaign_registers_through_its_adaptor(tmp_path, monkeypatch):
-    """The plug-in path: 'migration' runs fullmodels.migration.run_point through
-    calibration.campaign_migration.run_point (resolution passed in the params). A stand-in with
-    the toy analytic field plays the full model here, so this checks the wiring only."""
+def test_physical_campaign_runs_its_model_spec(tmp_path, monkeypatch):
+    """The plug-in path: 'migration' runs the spec fullmodels.migration.MODEL (resolution passed
+    in the params). A stand-in with the toy analytic field plays the full model here, so this
+    checks the wiring only."""
+    import dataclasses
+
     import fullmodels.migration as fm
     from calibration import campaign_migration
     from calibration.toy_models import analytic_migration
@@ -79,14 +73,13 @@ def test_physical_campaign_registers_through_its_adaptor(tmp_path, monkeypatch):
         seen.append(params["resolution"])
         return analytic_migration({k: params[k] for k in ("beta", "ca", "y", "z")})
 
-    monkeypatch.setattr(fm, "run_point", run_point)
+    monkeypatch.setattr(campaign_migration, "MODEL", dataclasses.replace(fm.MODEL,
+                                                                         run_point=run_point))
     saved = registry._REGISTRY.get("migration")
     try:
         spec = campaign_migration.register_migration()
         assert registry.get("migration") is spec
-        declared = getattr(fm, "MODEL_VERSION", None)  # else the version is a source hash
-        assert (spec.model_version == declared if declared else
-                spec.model_version.startswith("src-"))
+        assert spec.model.name == "migration" and spec.model.version == fm.MODEL_VERSION
         result, path = registry.calibrate("migration", "quick", tmp_path, workers=0)
         assert result.complete and len(result.ran) == 2 * 3 * (8 + 5)
         assert set(seen) == {"coarse"}
@@ -97,3 +90,19 @@ def test_physical_campaign_registers_through_its_adaptor(tmp_path, monkeypatch):
         registry._REGISTRY.pop("migration", None)
         if saved is not None:
             registry._REGISTRY["migration"] = saved
+
+
+def test_register_refuses_import_strings():
+    """A campaign holds objects: a model spec and functions, not "module:function" strings."""
+    import dataclasses
+
+    import calibration.toy_models  # noqa: F401  (registers toy-pump)
+
+    toy = registry.get("toy-pump")
+    with pytest.raises(TypeError, match="ModelSpec"):
+        registry.register(dataclasses.replace(toy, name="x", model="calibration.toy_models:"
+                                              "analytic_pump"))
+    with pytest.raises(TypeError, match="fitter must be callable"):
+        registry.register(dataclasses.replace(toy, name="x", fitter="calibration.fit_pump:"
+                                              "fit_campaign"))
+    assert "x" not in registry.names()

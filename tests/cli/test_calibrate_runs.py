@@ -141,8 +141,9 @@ def test_live_writers_temp_files_are_kept(tmp_path):
                               capture_output=True, text=True).stdout.strip()
         stale = rdir / f".tmp-{dead}-abc.json-x2"
         stale.write_text("{left by a killed run")
-        c = Campaign("toy", "calibration.toy_models:analytic_migration",
-                     [{"beta": 0.2, "ca": 0.01, "y": 0.1, "z": 0.0}])
+        from calibration.toy_models import TOY_MIGRATION
+
+        c = Campaign("toy", TOY_MIGRATION, [{"beta": 0.2, "ca": 0.01, "y": 0.1, "z": 0.0}])
         assert run_campaign(c, tmp_path, workers=0, resume=True).complete
         assert live.exists() and not stale.exists()
     finally:

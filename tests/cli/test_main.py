@@ -197,14 +197,14 @@ def test_calibrate_then_query_then_validate(tmp_path):
     assert rep["passed"] is True
 
 
-def test_calibrate_planned_and_unknown(empty_dir):
+def test_calibrate_unknown_campaigns(empty_dir):
     off = {"PARTROM_BUILTIN_CAMPAIGNS": "0"}  # never start a real full model here
     p = run(["calibrate", "migration", "--out", "unused"], env_extra=off)
-    assert p.returncode == 1 and "not available yet" in p.stderr
+    assert p.returncode == 2 and "unknown campaign 'migration'" in p.stderr
     p = run(["calibrate", "nonsense", "--out", "unused"], env_extra=off)
     assert p.returncode == 2 and "valid names" in p.stderr
     p = run(["validate", "pump-gear"], env_extra=off)
-    assert p.returncode == 1 and "not available yet" in p.stderr
+    assert p.returncode == 2 and "unknown campaign 'pump-gear'" in p.stderr
     p = run(["validate", "toy-pump"], env_extra=off, empty=empty_dir)
     assert p.returncode == 1 and "no shipped artifact 'toy-pump' yet" in p.stderr
 
@@ -220,7 +220,7 @@ def test_calibrate_fit_failure_exits_1_and_keeps_records(tmp_path):
     toy = registry.get("toy-pump")
     registry.register(registry.CampaignSpec(
         name="toy-unfittable", model=toy.model, domain=toy.domain, plans=toy.plans,
-        fitter=f"{__name__}:_refuse_to_fit", surrogate=toy.surrogate,
+        fitter=_refuse_to_fit, surrogate=toy.surrogate,
         holdout=toy.holdout, compare=toy.compare, artifact_name="toy-unfittable",
         description="TEST ONLY: a fitter that refuses"), replace=True)
     out = tmp_path / "camp"

@@ -13,7 +13,7 @@ from rom.errors import ArtifactError, ArtifactNotFound
 def _write(tmp_path, **kw):
     arrays = kw.pop("arrays", {"coef": np.arange(12.0).reshape(3, 4), "idx": np.array([1, 3, 5])})
     return write_artifact(
-        tmp_path, name="toy", kind="test_kind", model="calibration.toy_models:analytic_migration",
+        tmp_path, name="toy", kind="test_kind", model="toy-migration",
         model_version="1", domain={"beta": {"lo": 0.05, "hi": 0.4, "units": "1", "log": True}},
         arrays=arrays, fit_errors={"holdout_nrmse": 0.01}, campaign_hash="abc",
         params={"degree": 3}, **kw)
