@@ -44,3 +44,13 @@ def build_params(spec, point):
     from calibration.campaign import PointAdapter
 
     return (spec.adapter or PointAdapter()).to_model(point)
+
+
+def test_quick_and_default_migration_plans_share_their_records():
+    """Records are keyed by the model and the point, not by the plan: the 78 quick-plan points are
+    among the default plan's 420 (their first Sobol' positions), so a default campaign after a
+    quick one in the same folder computes only the 342 others."""
+    spec = registry.get("migration")
+    quick = set(registry.build_campaign(spec, "quick").keys())
+    default = set(registry.build_campaign(spec, "default").keys())
+    assert len(quick) == 78 and len(default) == 420 and quick <= default
