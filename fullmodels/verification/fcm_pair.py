@@ -35,7 +35,9 @@ SOURCE = ("Stimson & Jeffery, Proc. R. Soc. A 111 (1926) 110 (exact two-sphere s
           "FCM accuracy: Lomholt & Maxey, J. Comput. Phys. 184 (2003) 381")
 TOL_DIPOLE = 1e-2
 TOL_MONOPOLE = 5e-2
-LEVEL = {"fast": dict(a_over_L=0.125, cells=16, r=(2.5,)),
+# fast: sigma1/h = 0.85; the grid's share of the error is -3.3e-4 there (-2.4e-4 at 16 cells, in
+# twice the time), the rest is the FCM model's +5.3e-3
+LEVEL = {"fast": dict(a_over_L=0.125, cells=12, r=(2.5,)),
          "full": dict(a_over_L=0.1, cells=28, r=(2.5, 3.0, 4.0, 6.0))}
 
 

@@ -15,7 +15,8 @@ import numpy as np
 
 from . import register, result
 
-LEVEL_SHELLS = {"fast": 5, "full": 6}
+# fast: the campaigns' coarse particle (305 nodes), 4.3 s; 598 nodes took 14 s (within 2.8 %)
+LEVEL_SHELLS = {"fast": 4, "full": 6}
 LEVEL_FEM = {"fast": (16, 8, 8), "full": (24, 12, 12)}
 
 
@@ -34,7 +35,8 @@ def taylor(level):
         details["n_nodes"] = p.mesh.n_nodes
     ref = {k: 1.0 for k in out}
     return [result("migration-taylor", {"shear": "unbounded simple shear", "K_over_G": 20,
-                                        "blob_sigma_over_spacing": 0.25},
+                                        "blob_sigma_over_spacing": 0.25,
+                                        "particle_nodes": details["n_nodes"]},
                    out, ref, 0.05, "small-deformation theory of an elastic sphere in shear (Gao, Hu & Ponte Castañeda 2011): D = (5/4) mu gamma_dot / G (elastic sphere in simple shear)", details)]
 
 

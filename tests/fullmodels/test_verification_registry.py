@@ -4,9 +4,9 @@ this test: a new case is tested without editing a list).
 Each case compares a computed number with a reference from outside the code (analytic solution or
 published value, named in its ``source``) within its stated tolerance, and its row in the README's
 Validation table is what ``partrom verify --markdown`` prints. The model test folders add checks
-of their own cases' details (not a second run of the case). The fast level of a case should take
-at most ~10 s on an idle 2-core machine (``pytest --durations=0`` on this file,
-docs/architecture.md); the cases in OVER_BUDGET do not yet and run in the validation step.
+of their own cases' details (not a second run of the case). The fast level of a case takes at
+most ~10 s on an idle 2-core machine (``pytest --durations=0`` on this file,
+docs/architecture.md), so every case runs here, in the default suite.
 """
 import math
 
@@ -16,20 +16,14 @@ from fullmodels.verification import LEVELS, combine, load_cases, run_cases
 from readme_table import check_readme_row
 
 CASES = sorted(load_cases())
-# Cases whose fast level takes well over ~10 s on the 2-core machine (FEM solves and a long
-# particle simulation, not compilation; the per-case budget of docs/architecture.md): they run
-# in the validation step, fcm-pair-monopole beside fcm-pair, whose FEM system it reuses.
-OVER_BUDGET = {"fcm-pair", "fcm-pair-monopole", "fcm-wall-mobility", "migration-taylor"}
 
 
 def test_registry_is_not_empty_and_names_are_unique():
     assert len(CASES) >= 8 and len(set(CASES)) == len(CASES)
     assert LEVELS == ("fast", "full")
-    assert OVER_BUDGET <= set(CASES)
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.validation)
-                                  if n in OVER_BUDGET else n for n in CASES])
+@pytest.mark.parametrize("name", CASES)
 def test_case_passes_at_the_fast_level(name):
     # reuse=True: a case another test of this session already ran is not computed twice
     results = run_cases([name], "fast", reuse=True)
