@@ -57,3 +57,17 @@ class ModelSpec:
         if not isinstance(out, dict):
             raise TypeError(f"model {self.name!r} returned {type(out).__name__}, expected a dict")
         return out
+
+
+# the full-model packages; each exports its spec as ``MODEL`` (the solver layers fullmodels.fem
+# and fullmodels.fcm, and the verification cases, are not models of a physical problem)
+MODEL_PACKAGES = ("fullmodels.migration", "fullmodels.pumps", "fullmodels.dem",
+                  "fullmodels.electrokinetic")
+
+
+def all_models():
+    """{name: ModelSpec} of every package in :data:`MODEL_PACKAGES` (imports them)."""
+    import importlib
+
+    specs = [importlib.import_module(p).MODEL for p in MODEL_PACKAGES]
+    return {s.name: s for s in specs}

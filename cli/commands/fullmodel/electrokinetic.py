@@ -82,10 +82,15 @@ def run(args):
     rp = parse_quantity(args.particle_radius, "length", "--particle-radius", positive=True)
     step = parse_quantity(args.step, "length", "--step", positive=True)
     h = parse_quantity(args.mesh, "length", "--mesh", positive=True)
-    if not r1 < 200e-6:
-        raise UsageError(f"--r1 = {args.r1!r} is invalid; must be below the 200 um channel width")
-    if not rp < 50e-6:
-        raise UsageError(f"--particle-radius = {args.particle_radius!r} is invalid; must be in (0, 50 um)")
+    from problems.electrokinetic import PARAMETERS
+
+    for flag, name, value in (("--field", "field", field), ("--r1", "r1", r1), ("--r2", "r2", r2),
+                              ("--particle-radius", "particle_radius", rp), ("--step", "step", step),
+                              ("--mesh", "mesh", h)):
+        try:
+            PARAMETERS[name].check(value, flag)
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
     point = args.x is not None or args.y is not None
     if point and (args.x is None or args.y is None):
         raise UsageError("give both --x and --y (point mode), or neither (trajectory mode)")

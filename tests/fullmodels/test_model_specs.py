@@ -1,0 +1,60 @@
+"""Every full model declares itself: one ModelSpec (name, version, run_point, parameter table,
+outputs) per package of fullmodels.model_spec.MODEL_PACKAGES."""
+import importlib
+import pickle
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fullmodels.model_spec import MODEL_PACKAGES, ModelSpec, all_models
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+@pytest.mark.parametrize("package", MODEL_PACKAGES)
+def test_each_full_model_exports_one_spec(package):
+    spec = importlib.import_module(package).MODEL
+    assert isinstance(spec, ModelSpec) and spec.version and spec.citation
+    assert spec.version == importlib.import_module(package).MODEL_VERSION
+    assert list(spec.parameters.names()) and spec.outputs
+    for name, (unit, meaning) in spec.outputs.items():
+        assert unit and meaning, name
+    back = pickle.loads(pickle.dumps(spec))           # campaign workers receive it as it is
+    assert (back.name, back.version, back.run_point) == (spec.name, spec.version, spec.run_point)
+    assert back.parameters.names() == spec.parameters.names()
+
+
+def test_model_names_are_unique():
+    assert sorted(all_models()) == sorted({"migration", "pumps", "dem", "electrokinetic"})
+
+
+def test_dem_spec_runs_a_scenario_like_the_scenario_itself():
+    from fullmodels.dem import MODEL
+    from fullmodels.dem.scenario import load_scenario
+
+    path = REPO / "examples" / "settling.toml"
+    out = MODEL.run({"scenario": tomllib.loads(path.read_text()), "base": str(path.parent)})
+    ref = load_scenario(path).run()
+    assert {k: v for k, v in out.items() if k not in ("residence_time_s", "n_impacts")} == \
+        ref.ensemble()
+    np.testing.assert_array_equal(out["residence_time_s"], ref.residence_time())
+    with pytest.raises(ValueError, match="no named resolutions"):
+        MODEL.run({"scenario": {}}, resolution="coarse")
+    with pytest.raises(ValueError, match="unknown key"):
+        MODEL.run({"scenario": {}, "dt": 1e-3})
+
+
+def test_electrokinetic_spec_checks_its_parameters_before_meshing():
+    from fullmodels.electrokinetic import MODEL
+
+    ok = {"field": 3e4, "r1": 60e-6, "r2": 120e-6, "particle_radius": 10e-6}
+    with pytest.raises(ValueError, match="r1 = 0.00025 is outside the accepted range"):
+        MODEL.run({**ok, "r1": 250e-6})
+    with pytest.raises(ValueError, match="lack"):
+        MODEL.run({"field": 3e4})
+    with pytest.raises(ValueError, match="unknown key"):
+        MODEL.run({**ok, "shear_modulus": 20.0})   # not modelled yet: refused, not ignored
+    with pytest.raises(ValueError, match="on or outside a wall"):
+        MODEL.run({**ok, "start_y": 5e-6})
