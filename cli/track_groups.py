@@ -48,6 +48,8 @@ def group_summaries(res, groups):
     mean final velocity of the particles still inside, the largest particle Re."""
     import numpy as np
 
+    from fullmodels.dem import statistics as stats
+
     per = res.particle_summary()
     inside = np.all(np.isfinite(res.positions[-1]), axis=1)
     out = []
@@ -62,10 +64,13 @@ def group_summaries(res, groups):
         vin = res.final.v[idx[inside[idx]]]
         out.append({
             "name": name, "n_particles": len(recs), "exits": exits,
+            "exit_fractions": stats.exit_fractions(exits, len(recs)),
             "diameter_m": _mean([r["diameter"] for r in recs]),
             "residence_time": {"mean": _mean(rt), "min": min(rt) if rt else None,
-                               "max": max(rt) if rt else None},
+                               "max": max(rt) if rt else None,
+                               "stderr": stats.mean_error(rt)["stderr"]},
             "impacts": int(sum(r["n_impacts"] for r in recs)),
+            "impacts_per_particle": stats.mean_error([r["n_impacts"] for r in recs]),
             "final_mean_velocity": vin.mean(axis=0).tolist() if len(vin) else None,
             "re_max": max((r["re_max"] for r in recs), default=0.0),
         })
@@ -74,15 +79,17 @@ def group_summaries(res, groups):
 
 def format_groups(summaries):
     """Text lines: one block per group under its name."""
+    from cli.commands.track import exits_text, with_error
+
     lines = []
     for g in summaries:
         rt = g["residence_time"]
         lines.append(f"  [{g['name']}] {g['n_particles']} particle"
                      f"{'s' if g['n_particles'] != 1 else ''}, exits: "
-                     + ", ".join(f"{k} {v}" for k, v in sorted(g["exits"].items())))
+                     + exits_text(g["exit_fractions"]))
         if rt["mean"] is not None:
-            lines.append(f"    residence time [s]: mean {rt['mean']:.4g}  min {rt['min']:.4g}  "
-                         f"max {rt['max']:.4g};  wall impacts {g['impacts']}")
+            lines.append(f"    residence time [s]: mean {with_error(rt['mean'], rt['stderr'])}  "
+                         f"min {rt['min']:.4g}  max {rt['max']:.4g};  wall impacts {g['impacts']}")
         v = g["final_mean_velocity"]
         if v is not None:
             lines.append(f"    mean final velocity [m/s]: ({v[0]:.4g}, {v[1]:.4g}, {v[2]:.4g})")

@@ -1,8 +1,9 @@
 """The docstring examples of the numpy-only layers run in the default suite.
 
-Every module of ``problems`` and ``rom`` is run through :mod:`doctest`; the modules listed in
-``MUST_HAVE_EXAMPLES`` must contain at least one example (so a deleted example is noticed).
-fullmodels/dem keeps its own doctests (tests/fullmodels/dem).
+Every module of ``problems`` and ``rom``, and the numpy-free helpers of ``fullmodels`` in
+``EXTRA_MODULES``, is run through :mod:`doctest`; the modules listed in ``MUST_HAVE_EXAMPLES``
+must contain at least one example (so a deleted example is noticed). The drag registry keeps its
+own doctest test (tests/fullmodels/dem/test_drag.py).
 """
 import doctest
 import importlib
@@ -11,7 +12,9 @@ import pkgutil
 import pytest
 
 PACKAGES = ("problems", "rom")
-MUST_HAVE_EXAMPLES = {"problems.duct", "problems.migration", "problems.parameters", "rom.laws"}
+EXTRA_MODULES = ("fullmodels.model_spec", "fullmodels.dem.statistics")
+MUST_HAVE_EXAMPLES = {"problems.duct", "problems.migration", "problems.parameters", "rom.laws",
+                      *EXTRA_MODULES}
 
 
 def _modules():
@@ -20,7 +23,7 @@ def _modules():
         mod = importlib.import_module(pkg)
         out.append(pkg)
         out += [f"{pkg}.{m.name}" for m in pkgutil.iter_modules(mod.__path__)]
-    return sorted(out)
+    return sorted(out + list(EXTRA_MODULES))
 
 
 @pytest.mark.parametrize("name", _modules())

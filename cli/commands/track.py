@@ -28,16 +28,38 @@ def add_args(p):
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
+def with_error(value, stderr):
+    """``value +- stderr`` rounded to the error's second significant digit (no error: 4 digits)."""
+    from cli import numbers
+
+    if stderr is None or not stderr > 0:
+        return f"{value:.4g}"
+    return numbers.with_error(value, stderr)
+
+
+def exits_text(fractions):
+    """``surface k/n (fraction +- binomial error; Wilson 95 % interval)`` per exit surface."""
+    parts = []
+    for name, b in fractions.items():
+        n = round(b["count"] / b["fraction"]) if b["fraction"] else None
+        frac = with_error(b["fraction"], b["stderr"])
+        parts.append(f"{name} {b['count']}{'' if n is None else f'/{n}'} ({frac}; 95 % "
+                     f"{b['ci95'][0]:.2g}-{b['ci95'][1]:.2g})")
+    return ", ".join(parts)
+
+
 def _fmt_summary(name, s, files, group_lines=()):
     lines = [f"{name}: {s['n_particles']} particles, t_end = {s['t_end']:g} s, drag {s['drag']}"]
-    lines.append("  exits: " + ", ".join(f"{k} {v}" for k, v in sorted(s["exits"].items())))
+    lines.append("  exits: " + exits_text(s["exit_fractions"]))
     rt = s["residence_time"]
-    lines.append(f"  residence time [s]: mean {rt['mean']:.4g}  min {rt['min']:.4g}  "
-                 f"max {rt['max']:.4g}")
+    lines.append(f"  residence time [s]: mean {with_error(rt['mean'], rt['stderr'])}  "
+                 f"min {rt['min']:.4g}  max {rt['max']:.4g}")
     im = s["impacts"]
     if im["total"]:
-        lines.append(f"  wall impacts: {im['total']} ({im['per_particle_mean']:.3g} per particle), "
-                     f"mean v_n {im['v_n_mean']:.4g} m/s, mean v_t {im['v_t_mean']:.4g} m/s, "
+        lines.append(f"  wall impacts: {im['total']} "
+                     f"({with_error(im['per_particle_mean'], im['per_particle_stderr'])} per "
+                     f"particle), mean v_n {with_error(im['v_n_mean'], im['v_n_stderr'])} m/s, "
+                     f"mean v_t {with_error(im['v_t_mean'], im['v_t_stderr'])} m/s, "
                      f"peak contact force {im['peak_force_max']:.4g} N")
     else:
         lines.append("  wall impacts: 0")

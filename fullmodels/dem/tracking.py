@@ -22,6 +22,7 @@ from . import contacts as _c
 from . import drag as _drag
 from . import fields as _fields
 from . import forces as _forces
+from . import statistics as _stats
 
 __all__ = ["Fluid", "WATER", "AIR", "VACUUM", "Particles", "TrackResult", "track"]
 
@@ -167,12 +168,19 @@ class TrackResult:
         stats = {
             "n_particles": int(self.n), "t_end": float(self.t_end),
             "exits": exits,
+            # the particles are a sample: fractions with binomial errors, means with standard
+            # errors (fullmodels.dem.statistics)
+            "exit_fractions": _stats.exit_fractions(exits, self.n),
             "residence_time": {"mean": float(rt.mean()), "min": float(rt.min()),
-                               "max": float(rt.max()), "median": float(np.median(rt))},
+                               "max": float(rt.max()), "median": float(np.median(rt)),
+                               "stderr": _stats.mean_error(rt)["stderr"]},
             "impacts": {"total": int(self.n_impacts.sum()),
                         "per_particle_mean": float(self.n_impacts.mean()),
+                        "per_particle_stderr": _stats.mean_error(self.n_impacts)["stderr"],
                         "v_n_mean": float(logged[:, 2].mean()) if len(logged) else None,
+                        "v_n_stderr": _stats.mean_error(logged[:, 2])["stderr"],
                         "v_t_mean": float(logged[:, 3].mean()) if len(logged) else None,
+                        "v_t_stderr": _stats.mean_error(logged[:, 3])["stderr"],
                         "peak_force_max": float(self.peak_force.max()) if self.n else 0.0},
             "re_max": float(self.re_max.max()) if self.n else 0.0,
             "final_mean_position": (self.final.x[inside].mean(0).tolist() if inside.any()

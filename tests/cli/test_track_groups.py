@@ -43,8 +43,11 @@ def test_group_statistics_and_text():
     assert s[0]["impacts"] == 1 and s[0]["exits"] == {"inside": 2}
     assert s[1]["exits"] == {"outlet": 1} and s[1]["final_mean_velocity"] is None
     assert s[1]["residence_time"]["mean"] == 0.5
+    assert s[1]["exit_fractions"]["outlet"]["fraction"] == 1.0
+    assert s[1]["exit_fractions"]["outlet"]["ci95"][0] == pytest.approx(0.2065, abs=1e-4)  # Wilson
     text = "\n".join(format_groups(s))
     assert "[a] 2 particles" in text and "[b] 1 particle," in text
+    assert "outlet 1/1 (1; 95 % 0.21-1)" in text
 
 
 def test_plot_legend_names_the_groups():

@@ -209,6 +209,10 @@ def test_outlet_exit_and_residence_time():
     assert res.residence_time()[1] == 1.0
     s = res.ensemble()
     assert s["exits"] == {"bottom": 1, "inside": 1}
+    # two particles are a sample of two: one half each, with the binomial error sqrt(1/8)
+    assert s["exit_fractions"]["bottom"]["fraction"] == 0.5
+    assert s["exit_fractions"]["bottom"]["stderr"] == pytest.approx(8 ** -0.5)
+    assert s["residence_time"]["stderr"] > 0
     assert np.all(np.isnan(res.positions[-1, 0]))
 
 
