@@ -1,4 +1,4 @@
-"""Campaign throughput and surrogate evaluation rate (issue 6).
+"""Campaign throughput and surrogate evaluation rate.
 
 1. Campaign throughput (points per hour) on the toy model (calibration.toy_models, a point costs
    ``--cost`` seconds: ``spin`` burns CPU, ``sleep`` waits) with 1 and 2 local worker processes

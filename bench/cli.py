@@ -1,4 +1,4 @@
-"""Cold-start wall time of design queries vs ``python -c "import numpy"`` (issue 7).
+"""Cold-start wall time of design queries vs ``python -c "import numpy"``.
 
 Measures, interleaved and repeated (median of --repeat runs, each a fresh process):
 

@@ -1,11 +1,12 @@
 """FCM spreading + averaging throughput in Gaussian point-evaluations per second (target >= 2e7 per
-core, issue 2), numba kernels vs a numpy baseline measured in the same run.
+core), numba kernels vs a numpy baseline measured in the same run.
 
-Grid: the peristaltic-pump channel of seed 000 §3 (24 x 6 x 4 um, periodic in x, walls in y and z),
-six beads a = 1.5 um at their t = 0 positions (eqs. 12-13), Q2 hexahedra at sigma1/h = 1.0 and 1.8
-(the accuracy levels of ../shared/notes/stokes-fcm.md). A "Gaussian point evaluation" is one
+Grid: the peristaltic-pump channel of Liu, Maxey & Karniadakis (2004), section 3 (24 x 6 x 4 um,
+periodic in x, walls in y and z), six beads a = 1.5 um at their t = 0 positions (eqs. 12-13), Q2
+hexahedra at sigma1/h = 1.0 and 1.8 (around the accuracy levels of docs/architecture.md, FCM
+layer: 1 % for rotations and stresslets needs sigma1/h >~ 1.1). A "Gaussian point evaluation" is one
 quadrature point of one element near one bead: both envelopes Delta(sigma1), Delta(sigma2)
-(seed 000 eq. 4) evaluated there and contracted with the 27 Q2 basis values and their gradients.
+(Liu, Maxey & Karniadakis 2004, eq. 4) evaluated there and contracted with the 27 Q2 basis values and their gradients.
 
 Timed phases (best of ``--repeat``, numba at 1 thread):
 * ``build``: Gaussian evaluation + basis contraction for all beads + sparse operator assembly

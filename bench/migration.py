@@ -1,4 +1,4 @@
-"""Wall time and memory of one quasi-steady migration point (issue 4 target: <= 60 s on 2 cores
+"""Wall time and memory of one quasi-steady migration point (target: <= 60 s on 2 cores
 with the velocity converged to 5%).
 
 Runs ``fullmodels.migration.quasi_steady_velocity`` at the calibration resolution (coarse particle

@@ -1,6 +1,6 @@
-"""Pump model timing: wall time per period and per Stokes solve at each resolution (issue 3).
+"""Pump model timing: wall time per period and per Stokes solve at each resolution.
 
-Target (issue 3): the converged peristaltic figure (dipole on, >= 16 phase points) in <= 2 min on 2 cores.
+Target: the converged peristaltic figure (dipole on, >= 16 phase points) in <= 2 min on 2 cores.
 Baseline measured in the same run: one plain Stokes solve (uniform body force, cold start) on the same
 mesh, so the FCM overhead is reported as a ratio (FCM-coupled solve time / plain solve time).
 

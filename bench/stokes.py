@@ -1,4 +1,4 @@
-"""Benchmark of the Q2-Q1 Stokes solver against a pyamg SA-CG Poisson solve of the same size (issue 2).
+"""Benchmark of the Q2-Q1 Stokes solver against a pyamg SA-CG Poisson solve of the same size.
 
 Each grid size runs in its own subprocess so that the peak resident memory (``ru_maxrss``) belongs
 to that size alone. Problem: square duct H = 1, periodic in x, n x n x n cubic cells (length 1 along
@@ -12,7 +12,7 @@ Wall-clock and process CPU times are both printed: the CPU shares the machine wi
 the load average before each size is printed too (CPU time is the less load-sensitive figure; BLAS is
 limited to one thread inside the solver, pyamg's Poisson set-up may use more).
 
-Targets (issue 2): iterations grow < 30% per 8x DOFs; Stokes (set-up + solve) <= 4x Poisson;
+Targets: iterations grow < 30% per 8x DOFs; Stokes (set-up + solve) <= 4x Poisson;
 <= 2 kB peak memory per DOF; 1M DOFs to 1e-8 in <= 30 s of set-up + solve on 2 cores.
 "Set-up" = assembly + AMG set-up.
 

@@ -1,6 +1,6 @@
 r"""Drag laws for a sphere (or near-sphere) in a fluid: one function per law, one registry.
 
-Conventions (the same for every law, so that users of ``fluids`` issue #76 need not guess):
+Conventions (the same for every law, so that nobody need guess, a confusion reported for the ``fluids`` library in github.com/CalebBell/fluids/issues/76):
 
 - slip velocity :math:`w = u - v` (fluid minus particle velocity at the particle centre);
 - particle Reynolds number :math:`Re = \rho_f |w| d / \mu` with :math:`d` the particle diameter

@@ -56,8 +56,8 @@ class ElasticParticle:
     """Tetrahedral neo-Hookean ball of radius ``radius`` (in H) with Ca_e = ``ca``.
 
     ``bulk_ratio`` = K/G (default 20, Poisson ratio 0.475); ``blob_factor`` = σ / h with
-    h = radius·(4π/3/N)^{1/3} the node spacing (default 0.25, the width that the feasibility
-    study found converged, shared/notes/migration-method.md).
+    h = radius·(4π/3/N)^{1/3} the node spacing (default 0.25, as docs/migration.md states: chosen
+    in a feasibility study of the method made before this code, not repeated here).
     """
 
     def __init__(self, radius, ca, n_shells=6, bulk_ratio=20.0, blob_factor=0.25, mu=1.0,

@@ -1,4 +1,4 @@
-"""DEM / particle-tracking verification cases (issue 5; seeds 001, 004; docs/dem.md).
+"""DEM / particle-tracking verification cases (Shi et al. 2025; Marijnissen & Rojek 2016; docs/dem.md).
 
 - ``dem-terminal-velocity``: Stokes settling of 1 um coal in air with dt = 200 tau_p (stiff,
   exponential drag update) vs v_t = (rho_p - rho_f) g d^2/(18 mu).

@@ -242,7 +242,7 @@ def test_help_has_worked_example(cmd):
 
 
 def test_seed_worked_examples_next_to_law():
-    """Seed 003 after eq. 15 (H = 100 µm): β = 0.3, Ca_e = 0.1 -> about 1 cm by the law;
+    """Villone (2019) after eq. 15 (H = 100 µm): β = 0.3, Ca_e = 0.1 -> about 1 cm by the law;
     β = 0.1, Ca_e = 0.001 -> about 29 m. Printed next to the shipped surrogate's value."""
     from rom.artifact import default_artifact_dir
 

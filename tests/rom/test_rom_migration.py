@@ -120,7 +120,7 @@ def test_domain_checks(toy_artifacts):
 
 
 def test_law_worked_examples():
-    # seed 003 after eq. 15: H = 100 µm, beta 0.3, Ca 0.1 -> about 1 cm; beta 0.1, Ca 0.001 -> 29 m
+    # Villone (2019) after eq. 15: H = 100 µm, beta 0.3, Ca 0.1 -> about 1 cm; beta 0.1, Ca 0.001 -> 29 m
     H = 100e-6
     assert rom.focusing_length_law(0.3, 0.1) * H == pytest.approx(0.0107, rel=0.01)
     assert rom.focusing_length_law(0.1, 0.001) * H == pytest.approx(29.0, rel=1e-9)

@@ -77,7 +77,7 @@ def test_resistance_inverts_mobility(channel):
     pres[:, 0] = True
     Vt = mob.velocities.copy()
     r2 = f.resistance(Y, Vt, prescribed=pres)
-    assert np.abs(r2.velocities[:, 0] - Vt[:, 0]).max() < 1e-2 * np.abs(Vt[:, 0]).max()   # < 1% (SPEC §1)
+    assert np.abs(r2.velocities[:, 0] - Vt[:, 0]).max() < 1e-2 * np.abs(Vt[:, 0]).max()   # < 1% (the FCM accuracy target)
     assert np.all(r2.forces[:, 1:] == 0.0)
     # and a known force on an unprescribed component is honoured
     r3 = f.resistance(Y, Vt, prescribed=pres, forces=np.where(pres, 0.0, F))

@@ -9,7 +9,7 @@ from fullmodels.fcm.kernels import envelope_moments, envelope_moments_uniform, g
 
 
 def test_sigmas_seed000():
-    # seed 000 §2.1: a/sigma1 = sqrt(pi), a/sigma2 = (6 sqrt(pi))^(1/3)
+    # Liu, Maxey & Karniadakis (2004), section 2.1: a/sigma1 = sqrt(pi), a/sigma2 = (6 sqrt(pi))^(1/3)
     assert theory.sigma_monopole(2.0) == pytest.approx(2.0 / math.sqrt(math.pi))
     assert theory.sigma_dipole(2.0) == pytest.approx(2.0 / (6 * math.sqrt(math.pi)) ** (1 / 3))
 
@@ -45,7 +45,7 @@ def test_free_pair_monopole_matches_rpy_far():
 
 
 def test_spectral_isolated_sphere_exact_drags():
-    # seed 000 §2.1: the widths give 6 pi mu a, 8 pi mu a^3 and (Lomholt & Maxey 2003) 20/3 pi mu a^3
+    # Liu, Maxey & Karniadakis (2004), section 2.1: the widths give 6 pi mu a, 8 pi mu a^3 and (Lomholt & Maxey 2003) 20/3 pi mu a^3
     a = 0.7
     M = spectral.grand_mobility_free([[0, 0, 0]], a, mu=2.0)
     res = np.array([6 * math.pi * 2 * a] * 3 + [8 * math.pi * 2 * a ** 3] * 3 + [20 / 3 * math.pi * 2 * a ** 3] * 5)

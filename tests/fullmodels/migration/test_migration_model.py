@@ -1,4 +1,4 @@
-"""Checks of the elastic-particle migration model (issue 4; seed 003; SPEC §3).
+"""Checks of the elastic-particle migration model (Villone 2019).
 
 Every check states its reference and tolerance. The particle is a Kelvin-Voigt neo-Hookean solid
 whose interior viscosity equals the fluid's (see fullmodels/migration/particle.py)."""
@@ -37,7 +37,7 @@ def test_rkc_stable_on_stiff_and_second_order():
 @pytest.mark.parametrize("ca", [0.01, 0.05])
 def test_taylor_deformation_in_simple_shear(ca):
     """Small-deformation theory for an elastic sphere in simple shear: D = (5/4) µγ̇/G
-    (SPEC §3, small-deformation theory of an elastic sphere in shear). Tolerance 5% (issue 4)."""
+    (small-deformation theory of an elastic sphere in shear). Tolerance 5%."""
     p = ElasticParticle(0.5, ca, n_shells=5)
     run = simulate(p, SimpleShear(1.0), p.x_ref, 1.5, 0.05, record_every=5)
     D = run.deformation[-4:].mean()
@@ -64,7 +64,7 @@ def _radial(r):
 
 
 def test_free_space_migration_points_towards_the_centreline(free_space_points):
-    """Newtonian, inertialess: the only attractor is the centreline (seed 003 §4.1, Fig. 3)."""
+    """Newtonian, inertialess: the only attractor is the centreline (Villone 2019, section 4.1, fig. 3)."""
     for (y, z), r in free_space_points.items():
         radial = _radial(r)
         assert radial < 0, (y, z, r)
@@ -85,7 +85,7 @@ def test_reversibility_odd_part_is_small(free_space_points):
 # the migration-taylor case and the free-space points above
 @pytest.mark.validation
 def test_free_space_faster_at_larger_beta_and_ca(free_space_points):
-    """Seed 003 §4.1: migration is faster for larger beta and larger Ca_e."""
+    """Villone (2019), section 4.1: migration is faster for larger beta and larger Ca_e."""
     ref = free_space_points[(0.2, 0.1)]
     small_beta = mig.quasi_steady_velocity(0.15, 0.1, 0.2, 0.1, walls="none", **FAST)
     small_ca = mig.quasi_steady_velocity(0.3, 0.02, 0.2, 0.1, walls="none", **FAST)
@@ -99,7 +99,7 @@ def test_free_space_faster_at_larger_beta_and_ca(free_space_points):
 # the migration-taylor case and the free-space points above
 @pytest.mark.validation
 def test_with_walls_migration_towards_axis_and_enhanced(free_space_points):
-    """With the FEM wall correction the particle still migrates to the axis (seed 003 §4.1) and
+    """With the FEM wall correction the particle still migrates to the axis (Villone 2019, section 4.1) and
     faster than without walls (wall-induced lift on a deformed particle adds to the curvature
     drift; an observation of this model, the seed has no no-wall reference)."""
     r = mig.quasi_steady_velocity(0.3, 0.1, 0.2, 0.1, walls="coarse", resolution="coarse",

@@ -40,7 +40,7 @@ def points():
 
 @pytest.fixture(scope="module")
 def diagonal():
-    """``focusing_length`` for the four (beta, Ca) cases of issue 4, computed once per module."""
+    """``focusing_length`` for the four (beta, Ca) cases of Villone (2019) eq. 15, computed once per module."""
     cache = {}
 
     def get(beta, ca):
@@ -52,7 +52,7 @@ def diagonal():
 
 
 def test_walls_migration_points_towards_the_centreline_everywhere(points, diagonal):
-    """Seed 003 §4.1 (Fig. 3): in a Newtonian liquid the centreline is the only attractor, from every
+    """Villone (2019), section 4.1 (fig. 3): in a Newtonian liquid the centreline is the only attractor, from every
     start in the quadrant. beta = 0.3, Ca = 0.1: four off-diagonal points of the triangle
     0 < z < y (the other half of the quadrant is its mirror image y <-> z by the square's symmetry)
     and the seven diagonal points of the L_focus quadrature (0.08 ... 0.9 of the available
@@ -66,7 +66,7 @@ def test_walls_migration_points_towards_the_centreline_everywhere(points, diagon
 
 
 def test_walls_faster_at_larger_beta_larger_ca_and_nearer_the_wall(diagonal):
-    """Seed 003 §4.1: migration is faster for larger beta, larger Ca_e and closer to the wall.
+    """Villone (2019), section 4.1: migration is faster for larger beta, larger Ca_e and closer to the wall.
     Compared on the diagonal points of the L_focus quadratures: nearer the wall (0.75 vs 0.45 of
     the available distance), larger Ca (0.1 vs 0.01) and larger beta (0.3 vs 0.1, both at
     0.45 of their own available distance), each by more than the summed error estimates."""
@@ -86,8 +86,8 @@ def test_walls_faster_at_larger_beta_larger_ca_and_nearer_the_wall(diagonal):
 
 
 def test_rigid_limit_and_ca_exponent(points):
-    """Rigid limit: a rigid sphere does not migrate in Stokes flow (seed 003 §4.1; reversibility):
-    |v(Ca_e = 1e-4)| < 2% of |v(Ca_e = 0.1)| at the same point (issue 4). Also q in v ~ Ca^q
+    """Rigid limit: a rigid sphere does not migrate in Stokes flow (Villone 2019, section 4.1; reversibility):
+    |v(Ca_e = 1e-4)| < 2% of |v(Ca_e = 0.1)| at the same point. Also q in v ~ Ca^q
     between Ca 1e-3 and 1e-2: small-deformation theory (deformation ~ Ca, drift linear in the
     deformation, e.g. Chan & Leal 1979 for drops) gives q = 1; tolerance 0.1."""
     v, e = {}, {}
@@ -103,7 +103,7 @@ def test_rigid_limit_and_ca_exponent(points):
 
 
 def test_convergence_under_particle_and_fem_refinement(points):
-    """Convergence of v at one point (issue 4): particle mesh 305 -> 598 -> 1035 nodes, FEM
+    """Convergence of v at one point: particle mesh 305 -> 598 -> 1035 nodes, FEM
     h = H/8 -> H/12, box 2H -> 4H, dt (and lag) halved: each within 5% of the calibration setting."""
     base = points(0.3, 0.1, 0.2, 0.1)
     vb = math.hypot(base["v_y"], base["v_z"])
@@ -118,7 +118,7 @@ def test_convergence_under_particle_and_fem_refinement(points):
 @pytest.mark.parametrize("beta,ca", CASES)
 def test_focusing_length_against_seed003_eq15(beta, ca, diagonal, request):
     """L_focus from our quasi-steady diagonal trajectory (90% -> 1% of the available distance),
-    reported next to seed 003 eq. 15, L_focus ~ 0.29/(beta^3 Ca_e) (a two-parameter fit to the
+    reported next to Villone (2019) eq. 15, L_focus ~ 0.29/(beta^3 Ca_e) (a two-parameter fit to the
     seed's purely elastic particles; ours is Kelvin-Voigt with interior viscosity = fluid's). Not
     tuned, and the ratio is recorded, not asserted (docs/migration.md explains the gap). Asserted:
     the trajectory reaches the 1% point towards the axis, and the quadrature error estimate (same
@@ -139,9 +139,9 @@ def test_focusing_length_against_seed003_eq15(beta, ca, diagonal, request):
 
 
 def test_focusing_length_scaling(diagonal):
-    """Exponents of L_focus in Ca and beta from the four cases. Seed 003 eq. 15: L ~ Ca^-1 beta^-3.
+    """Exponents of L_focus in Ca and beta from the four cases. Villone (2019) eq. 15: L ~ Ca^-1 beta^-3.
     Asserted: the Ca exponent is -1 within 0.15 at both beta (the model shows the seed's Ca
-    scaling); L decreases with beta (faster migration of larger particles, seed 003 §4.1). The beta
+    scaling); L decreases with beta (faster migration of larger particles, Villone 2019, section 4.1). The beta
     exponent is only reported: this model gives ~ -2.2, not -3 (docs/migration.md: the
     curvature-driven drift ~ beta^2 dominates near the axis at beta = 0.1). The point errors make
     the beta = 0.1 Ca exponent uncertain by about 0.12 (L(0.1, 0.01) +- 28%)."""
@@ -152,5 +152,5 @@ def test_focusing_length_scaling(diagonal):
         assert p == pytest.approx(-1.0, abs=0.15)
     for ca in (0.1, 0.01):
         b = math.log(L[(0.1, ca)] / L[(0.3, ca)]) / math.log(0.1 / 0.3)
-        print(f"Ca = {ca}: L ~ beta^{b:.3f} (seed 003 eq. 15: beta^-3)")
+        print(f"Ca = {ca}: L ~ beta^{b:.3f} (Villone (2019) eq. 15: beta^-3)")
         assert L[(0.1, ca)] > L[(0.3, ca)]

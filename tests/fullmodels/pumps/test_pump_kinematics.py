@@ -1,4 +1,4 @@
-"""Pump kinematics (seed 000 eqs. 12-17): velocities are the time derivatives of positions, the stated
+"""Pump kinematics (Liu, Maxey & Karniadakis 2004, eqs. 12-17): velocities are the time derivatives of positions, the stated
 symmetries hold, the beads stay inside the channel and never overlap."""
 import numpy as np
 import pytest

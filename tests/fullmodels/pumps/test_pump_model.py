@@ -1,4 +1,4 @@
-"""Pump model on the FCM/FEM stack (seed 000 §3-4).
+"""Pump model on the FCM/FEM stack (Liu, Maxey & Karniadakis 2004, sections 3-4).
 
 Default tests run coarse grids with few phase points (a few seconds each); the checks against the seed's
 published figures are marked ``validation`` (pytest -m validation) and state source and tolerance.
@@ -101,8 +101,8 @@ def test_gear_pump_figure8_cavity_mapped_mesh_runs():
         "measured -1.4699 (fine) / -1.4684 (xfine): 3.1%/3.0% above |-1.426|, just outside 3%"))),
 ])
 def test_validation_mean_flow_rate(wall_rule):
-    """Seed 000 §3: mean Q/(a^3 w) = -1.426 (dipole on). Tolerance 3% (issue 3), fine grid, 16 phases,
-    under both wall rules (issue 3 asks for both; they differ by 1.1%)."""
+    """Liu, Maxey & Karniadakis (2004) §3: mean Q/(a^3 w) = -1.426 (dipole on). Tolerance 3%, fine grid, 16 phases,
+    under both wall rules (both are checked; they differ by 1.1%)."""
     rec = run_point(dict(BASE, resolution="fine", phases=16, wall_rule=wall_rule))
     assert abs(rec["Q_over_a3omega"] / -1.426 - 1) < 0.03, rec["Q_over_a3omega"]
 
@@ -112,7 +112,7 @@ def test_validation_mean_flow_rate(wall_rule):
     "measured: without stresslets |Q| is 8.0% LARGER (fine, truncate: -1.5875 vs -1.4699), the seed says "
     "7.5% less; the FCM stresslet itself is verified against Batchelor's S = 20/3 pi mu a^3 E (fcm-shear)"))
 def test_validation_dipole_effect():
-    """Seed 000 §5: without the dipole the flow rate is 7.5% less. Tolerance: +-3 percentage points."""
+    """Liu, Maxey & Karniadakis (2004) §5: without the dipole the flow rate is 7.5% less. Tolerance: +-3 percentage points."""
     on = run_point(dict(BASE, resolution="fine", phases=8))
     off = run_point(dict(BASE, resolution="fine", phases=8, dipole=False))
     drop = 1 - abs(off["Q_over_a3omega"]) / abs(on["Q_over_a3omega"])
@@ -124,8 +124,8 @@ FIG15 = [0.223, -0.009, -0.265, -0.002, 0.271, -0.047]
 
 @pytest.mark.validation
 def test_validation_rotation_rates_at_t0_six_micron_channel():
-    """Seed 000 fig. 15 caption: Omega3/w at t = 0 = 0.223, -0.009, -0.265, -0.002, 0.271, -0.047
-    (beads n = 0..5). Tolerance 0.005 each (issue 3). Channel height 6 µm (§3's channel); see the next
+    """Liu, Maxey & Karniadakis (2004) fig. 15 caption: Omega3/w at t = 0 = 0.223, -0.009, -0.265, -0.002, 0.271, -0.047
+    (beads n = 0..5). Tolerance 0.005 each. Channel height 6 µm (§3's channel); see the next
     test for the 6.4 µm channel the appendix names. Also discriminates the indexing: n = 1..6 gives a
     different pattern (docs/pumps.md)."""
     rec = run_point(dict(BASE, resolution="fine", phases=1))
@@ -140,14 +140,14 @@ def test_validation_rotation_rates_at_t0_six_micron_channel():
     "measured at H = 6.4 µm (fine, truncate): [0.251, -0.005, -0.323, -0.001, 0.328, -0.046], up to "
     "0.058 off fig. 15; the caption values match the 6 µm channel instead"))
 def test_validation_rotation_rates_at_t0_appendix_channel():
-    """Seed 000 appendix: 'the height of the channel has been expanded to 6.4 µm' for fig. 15-18."""
+    """Liu, Maxey & Karniadakis (2004) appendix: 'the height of the channel has been expanded to 6.4 µm' for fig. 15-18."""
     rec = run_point(dict(BASE, resolution="fine", phases=1, height=6.4 * UM))
     assert np.abs(np.array(rec["omega_t0"]) - FIG15).max() < 0.005, rec["omega_t0"]
 
 
 @pytest.mark.validation
 def test_validation_flow_rate_at_t0():
-    """Seed 000 appendix: Q(t=0)/(a^3 w) = -1.57 from FCM (DNS -1.57 to -1.63), 6.4 µm channel.
+    """Liu, Maxey & Karniadakis (2004) appendix: Q(t=0)/(a^3 w) = -1.57 from FCM (DNS -1.57 to -1.63), 6.4 µm channel.
     Tolerance 3%."""
     rec = run_point(dict(BASE, resolution="fine", phases=1, height=6.4 * UM))
     assert abs(rec["Q_t0_over_a3omega"] / -1.57 - 1) < 0.03, rec["Q_t0_over_a3omega"]
@@ -155,7 +155,7 @@ def test_validation_flow_rate_at_t0():
 
 @pytest.mark.validation
 def test_validation_parasitic_x3():
-    """Seed 000 §5, fig. 14: a 10% x3 oscillation changes the net flow by ~0.3%. Tolerance: below 1%."""
+    """Liu, Maxey & Karniadakis (2004) §5, fig. 14: a 10% x3 oscillation changes the net flow by ~0.3%. Tolerance: below 1%."""
     base = run_point(dict(BASE, resolution="medium", phases=8))
     par = run_point(dict(BASE, resolution="medium", phases=8, parasitic_x3=0.1))
     assert abs(par["Q_over_a3omega"] / base["Q_over_a3omega"] - 1) < 0.01
@@ -167,7 +167,7 @@ def test_validation_parasitic_x3():
     "0.745, 0.798, 0.853, 0.868 at W = 3.2, 4, 7, 10, 15, 20 µm: |Q| is flat from 3.2 to 4 µm with a "
     "minimum near 7-10 µm, and the efficiency rises monotonically; neither claim is reproduced"))
 def test_validation_width_sweep_claims():
-    """Seed 000 §3, figs. 7-8: net flow rises from W = 3.2 to 4 µm and falls beyond; best efficiency at
+    """Liu, Maxey & Karniadakis (2004) §3, figs. 7-8: net flow rises from W = 3.2 to 4 µm and falls beyond; best efficiency at
     10 µm among the swept widths. Tested, not assumed (medium grid, 8 phases)."""
     recs = {W: run_point(dict(BASE, resolution="medium", phases=8, width=W * UM))
             for W in (3.2, 4.0, 7.0, 10.0, 15.0, 20.0)}
@@ -179,7 +179,7 @@ def test_validation_width_sweep_claims():
 
 @pytest.mark.validation
 def test_validation_gear_pump_mean_flow_rate():
-    """Seed 000 §4: gear pump mean Q/(a^3 w) = +1.483. Our geometry (figure-8 cavity, docs/pumps.md) is
+    """Liu, Maxey & Karniadakis (2004) §4: gear pump mean Q/(a^3 w) = +1.483. Our geometry (figure-8 cavity, docs/pumps.md) is
     inferred, not fitted; tolerance 10% (the issue's estimate of the geometric sensitivity is 10-40%)."""
     rec = run_point(dict(BASE, design="gear", resolution="medium", phases=8, cavity="figure8"))
     assert abs(rec["Q_over_a3omega"] / 1.483 - 1) < 0.10, rec["Q_over_a3omega"]
@@ -187,7 +187,7 @@ def test_validation_gear_pump_mean_flow_rate():
 
 @pytest.mark.validation
 def test_validation_gear_pump_best_efficiency_at_4um():
-    """Seed 000 §4, fig. 13: for the gear pump the optimum efficiency is at a width of 4 µm (among the
+    """Liu, Maxey & Karniadakis (2004) §4, fig. 13: for the gear pump the optimum efficiency is at a width of 4 µm (among the
     widths swept there: 3.2, 4, 10, 20 µm). Medium grid, 8 phases, figure-8 cavity."""
     eff = {W: run_point(dict(BASE, design="gear", resolution="medium", phases=8, cavity="figure8",
                              width=W * UM))["efficiency"] for W in (3.2, 4.0, 10.0, 20.0)}
