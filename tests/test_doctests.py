@@ -12,7 +12,7 @@ import pkgutil
 import pytest
 
 PACKAGES = ("problems", "rom")
-EXTRA_MODULES = ("fullmodels.model_spec", "fullmodels.dem.statistics")
+EXTRA_MODULES = ("fullmodels.model_spec", "fullmodels.dem.statistics", "fullmodels.dem.erosion")
 MUST_HAVE_EXAMPLES = {"problems.duct", "problems.migration", "problems.parameters", "rom.laws",
                       *EXTRA_MODULES}
 

@@ -63,6 +63,13 @@ def _fmt_summary(name, s, files, group_lines=()):
                      f"peak contact force {im['peak_force_max']:.4g} N")
     else:
         lines.append("  wall impacts: 0")
+    for wall, t in (s.get("surfaces") or {}).items():
+        if t["impacts"]:
+            er = ", ".join(f"{m} {v:.3g} J" for m, v in t["erosion"].items())
+            lines.append(f"  [{wall}] {t['impacts']} impacts, v_n mean {t['v_n']['mean']:.4g} / max "
+                         f"{t['v_n']['max']:.4g} m/s, v_t mean {t['v_t']['mean']:.4g} m/s, "
+                         f"energy {t['impact_energy_J']:.3g} J, peak force "
+                         f"{t['peak_force_N']:.4g} N; erosion indicators: {er}")
     if s["final_mean_velocity"] is not None:
         v = s["final_mean_velocity"]
         lines.append(f"  mean final velocity [m/s]: ({v[0]:.5g}, {v[1]:.5g}, {v[2]:.5g})")

@@ -42,7 +42,10 @@ def check(where, key, values):
 
 def check_memory(n_particles, n_records, n_walls, max_impacts):
     """Refuse a run whose per-particle arrays would exceed :data:`MAX_RUN_BYTES`."""
-    per_particle = 8 * (2 * 3 * n_records + 5 * max_impacts + 4 * n_walls + 40)
+    from .tally_layout import N_TALLY
+
+    # trajectories, the impact log, springs and contact flags, the per-wall tallies, the rest
+    per_particle = 8 * (2 * 3 * n_records + 5 * max_impacts + (4 + N_TALLY) * n_walls + 40)
     need = float(n_particles) * per_particle
     if need > MAX_RUN_BYTES:
         raise ValueError(

@@ -25,6 +25,10 @@ MODEL_VERSION = "dem-1.0.0"
 OUTPUTS = {
     "n_particles": ("1", "particles tracked"),
     "exits": ("1", "particles per exit surface ('inside': still in the domain at t_end)"),
+    "exit_fractions": ("1", "per exit surface: fraction, binomial standard error, Wilson 95 % "
+                            "interval"),
+    "surfaces": ("1", "per wall (group): impacts, impact speeds (m/s), energy (J), peak force (N), "
+                      "erosion indicators (J), every impact counted"),
     "residence_time": ("s", "mean, min, max and median residence time"),
     "impacts": ("1", "total and mean wall impacts, mean normal / tangential impact speed (m/s), "
                      "largest peak contact force (N)"),

@@ -23,6 +23,7 @@ from . import drag as _drag
 from . import fields as _fields
 from . import forces as _forces
 from . import statistics as _stats
+from . import tally_layout as _tallies
 
 __all__ = ["Fluid", "WATER", "AIR", "VACUUM", "Particles", "TrackResult", "track"]
 
@@ -97,6 +98,16 @@ class Particles:
                            for k in ("x", "v", "omega", "d", "rho", "E", "nu")])
 
 
+def reduce_tallies(tally):
+    """(n, nw, N_TALLY) per-particle tallies -> (nw, N_TALLY): sums added, maxima maxed."""
+    out = np.zeros(tally.shape[1:])
+    if tally.shape[0]:
+        s, m = list(_tallies.SUM_COLUMNS), list(_tallies.MAX_COLUMNS)
+        out[:, s] = tally[:, :, s].sum(axis=0)
+        out[:, m] = tally[:, :, m].max(axis=0)
+    return out
+
+
 @dataclass
 class TrackResult:
     """Trajectories and per-particle records of one run (arrays over particles, time first)."""
@@ -116,6 +127,8 @@ class TrackResult:
     substeps: np.ndarray         # (n,) sub-steps taken
     t_end: float
     info: dict = field(default_factory=dict)
+    wall_tallies: np.ndarray = None  # (nw, N_TALLY): every impact, summed / maxed over particles
+    wall_kinds: list = None          # wall type codes (outlets have no tallies)
 
     @property
     def n(self):
@@ -150,6 +163,49 @@ class TrackResult:
                         "re_max": float(self.re_max[i]),
                         "final_position": self.final.x[i].tolist(),
                         "final_velocity": self.final.v[i].tolist()})
+        return out
+
+    def surface_tallies(self):
+        """{name: impact statistics} of every solid wall, walls of one name pooled (a wall
+        group): ``impacts``, ``v_n`` and ``v_t`` (mean, rms, max; m/s), ``impact_energy_J``
+        (sum of ½ m |v_rel|² at first contact), ``peak_force_N`` and ``erosion`` (the sum of
+        each model's indicator, :mod:`fullmodels.dem.erosion`). Counted in the kernels at every
+        impact: none is dropped, unlike the per-particle log (``max_impacts``)."""
+        if self.wall_tallies is None:
+            return {}
+        from . import tally_layout as T
+        from .erosion import erosion_model_names
+
+        pooled = {}
+        for k, name in enumerate(self.surface_names[:len(self.wall_tallies)]):
+            if self.wall_kinds is not None and self.wall_kinds[k] == _c.Outlet.wtype:
+                continue
+            row = self.wall_tallies[k]
+            if name in pooled:
+                acc = pooled[name]
+                acc[list(T.SUM_COLUMNS)] += row[list(T.SUM_COLUMNS)]
+                acc[list(T.MAX_COLUMNS)] = np.maximum(acc[list(T.MAX_COLUMNS)],
+                                                      row[list(T.MAX_COLUMNS)])
+            else:
+                pooled[name] = row.copy()
+        out = {}
+        for name, r in pooled.items():
+            c = r[T.T_COUNT]
+
+            def stats(s, s2, mx):
+                if c == 0:
+                    return {"mean": None, "rms": None, "max": None}
+                return {"mean": float(s / c), "rms": float(np.sqrt(s2 / c)), "max": float(mx)}
+
+            out[name] = {
+                "impacts": int(round(c)),
+                "v_n": stats(r[T.T_VN], r[T.T_VN2], r[T.T_VN_MAX]),
+                "v_t": stats(r[T.T_VT], r[T.T_VT2], r[T.T_VT_MAX]),
+                "impact_energy_J": float(r[T.T_ENERGY]),
+                "peak_force_N": float(r[T.T_FORCE_MAX]),
+                "erosion": {m: float(r[T.T_EROSION + e])
+                            for e, m in enumerate(erosion_model_names())},
+            }
         return out
 
     def ensemble(self):
@@ -188,6 +244,7 @@ class TrackResult:
             "final_mean_velocity": vf.mean(0).tolist() if len(vf) else None,
             "substeps_per_particle_mean": float(self.substeps.mean()) if self.n else 0.0,
         }
+        stats["surfaces"] = self.surface_tallies()
         stats.update({k: v for k, v in self.info.items() if k in ("drag", "re_out_of_range")})
         return stats
 
@@ -325,7 +382,8 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
                     Fc=np.zeros((n, 3)), Tc=np.zeros((n, 3)), log=np.zeros((n, max_impacts, 5)),
                     nlog=np.zeros(n, np.int64), peak_force=np.zeros(n),
                     exit_id=np.full(n, EXIT_NONE, np.int64), exit_t=np.full(n, np.nan),
-                    re_max=np.zeros(n), nsubsteps=np.zeros(n, np.int64))
+                    re_max=np.zeros(n), nsubsteps=np.zeros(n, np.int64),
+                    tally=np.zeros((n, len(walls), _tallies.N_TALLY)))
     rec.rec_x[0] = x
     rec.rec_v[0] = v
     state = K.Particles(x, v, w, particles.d, particles.rho, particles.E, particles.nu,
@@ -402,4 +460,5 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
                          f"outside drag law {law.name!r} (Re <= {law.re_max:g})")
     return TrackResult(times, rec.rec_x, rec.rec_v, final, particles.d.copy(), rec.exit_id,
                        rec.exit_t, names, rec.log, rec.nlog, rec.peak_force, rec.re_max,
-                       rec.nsubsteps, float(nsteps * dt), info)
+                       rec.nsubsteps, float(nsteps * dt), info,
+                       wall_tallies=reduce_tallies(rec.tally), wall_kinds=list(wt))

@@ -70,7 +70,8 @@ class Records(NamedTuple):
     wall springs ``spr`` (n, nw, 3), in-contact flags ``incont`` (n, nw); last contact force and
     torque ``Fc``, ``Tc`` (n, 3); impact log ``log`` (n, K, 5) with counts ``nlog``; peak contact
     force ``peak_force``; exit surface ``exit_id`` and time ``exit_t``; max Re ``re_max``; sub-steps
-    taken ``nsubsteps`` (all (n,))."""
+    taken ``nsubsteps`` (all (n,)); per-wall impact tallies ``tally`` (n, nw, N_TALLY,
+    :mod:`.tallies`)."""
 
     rec_x: np.ndarray
     rec_v: np.ndarray
@@ -85,6 +86,7 @@ class Records(NamedTuple):
     exit_t: np.ndarray
     re_max: np.ndarray
     nsubsteps: np.ndarray
+    tally: np.ndarray
 
 
 class PairContacts(NamedTuple):

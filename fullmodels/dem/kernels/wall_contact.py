@@ -9,6 +9,7 @@ import math
 
 from .common import W_CYLINDER, W_OUTLET, W_PLANE, jit_call, jit_inline
 from .hertz_mindlin import hertz_mindlin
+from .tallies import T_FORCE_MAX, tally_impact
 
 
 @jit_call
@@ -131,13 +132,13 @@ def gap_of(wt, wp, k, tris, x0, x1, x2, R, curved):
 @jit_call
 def wall_contacts(i, p, m, walls, rec, h, t, curved):
     """Contact force and torque of all ``walls`` (:class:`.state.Walls`) on particle i of ``p``
-    (mass m) over a sub-step h ending at time t; updates the springs, the impact log and the exit
-    of ``rec`` (:class:`.state.Records`). ``curved`` as in :func:`wall_gap`. Returns (F0, F1, F2,
+    (mass m) over a sub-step h ending at time t; updates the springs, the impact log, the per-wall
+    tallies (:mod:`.tallies`) and the exit of ``rec`` (:class:`.state.Records`). ``curved`` as in :func:`wall_gap`. Returns (F0, F1, F2,
     T0, T1, T2, exited)."""
     x, v, w, d, Ep, nup = p.x, p.v, p.w, p.d[i], p.E, p.nu
     wt, wp, wm, tris, clamp = walls.wt, walls.wp, walls.wm, walls.tris, walls.clamp
     spr, incont, log, nlog = rec.spr, rec.incont, rec.log, rec.nlog
-    peakF, exit_id = rec.peak_force, rec.exit_id
+    peakF, exit_id, tally = rec.peak_force, rec.exit_id, rec.tally
     R = 0.5 * d
     F0 = F1 = F2 = T0 = T1 = T2 = 0.0
     nw = wt.shape[0]
@@ -169,14 +170,16 @@ def wall_contacts(i, p, m, walls, rec, h, t, curved):
             incont[i, k] = 1
             vn = vr0 * n0 + vr1 * n1 + vr2 * n2
             vt0, vt1, vt2 = vr0 - vn * n0, vr1 - vn * n1, vr2 - vn * n2
+            vt = math.sqrt(vt0 * vt0 + vt1 * vt1 + vt2 * vt2)
             c = nlog[i]
             if c < K:
                 log[i, c, 0] = t
                 log[i, c, 1] = k
                 log[i, c, 2] = -vn
-                log[i, c, 3] = math.sqrt(vt0 * vt0 + vt1 * vt1 + vt2 * vt2)
+                log[i, c, 3] = vt
                 log[i, c, 4] = 0.0
             nlog[i] = c + 1
+            tally_impact(tally, i, k, m, -vn, vt)
         f0, f1, f2, t0, t1, t2, fn = hertz_mindlin(
             delta, n0, n1, n2, vr0, vr1, vr2, w[i, 0] - ow0, w[i, 1] - ow1, w[i, 2] - ow2,
             R, m, Es, Gs, wm[k, 2], wm[k, 3], wm[k, 4], clamp, h, spr[i, k], R, 0.1 * m * d * d)
@@ -185,6 +188,8 @@ def wall_contacts(i, p, m, walls, rec, h, t, curved):
             log[i, c, 4] = fn
         if fn > peakF[i]:
             peakF[i] = fn
+        if fn > tally[i, k, T_FORCE_MAX]:
+            tally[i, k, T_FORCE_MAX] = fn
         F0 += f0
         F1 += f1
         F2 += f2
