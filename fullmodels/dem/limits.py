@@ -40,12 +40,13 @@ def check(where, key, values):
                              f"{describe(where, key)}")
 
 
-def check_memory(n_particles, n_records, n_walls, max_impacts):
+def check_memory(n_particles, n_records, n_walls, max_impacts, record_spin=False):
     """Refuse a run whose per-particle arrays would exceed :data:`MAX_RUN_BYTES`."""
     from .tally_layout import N_TALLY
 
     # trajectories, the impact log, springs and contact flags, the per-wall tallies, the rest
-    per_particle = 8 * (2 * 3 * n_records + 5 * max_impacts + (4 + N_TALLY) * n_walls + 40)
+    per_particle = 8 * ((3 if record_spin else 2) * 3 * n_records + 5 * max_impacts
+                        + (4 + N_TALLY) * n_walls + 40)
     need = float(n_particles) * per_particle
     if need > MAX_RUN_BYTES:
         raise ValueError(

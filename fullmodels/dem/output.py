@@ -38,7 +38,8 @@ def _atomic_write(path, writer, mode="w"):
 
 
 def write_csv(res, path):
-    """Long format: particle, t, x, y, z, vx, vy, vz (rows after a particle's exit are omitted)."""
+    """Long format: particle, t, x, y, z, vx, vy, vz (and wx, wy, wz with recorded spins); rows
+    after a particle's exit are omitted."""
     nrec, n, _ = res.positions.shape
     pid = np.repeat(np.arange(n)[None, :], nrec, 0).ravel()
     t = np.repeat(res.times[:, None], n, 1).ravel()
@@ -46,11 +47,16 @@ def write_csv(res, path):
     V = res.velocities.reshape(-1, 3)
     ok = np.all(np.isfinite(X), axis=1)
     order = np.lexsort((t[ok], pid[ok]))
-    data = np.column_stack([pid[ok], t[ok], X[ok], V[ok]])[order]
+    cols = [pid[ok], t[ok], X[ok], V[ok]]
+    header = "particle,t,x,y,z,vx,vy,vz"
+    if res.spins is not None:
+        cols.append(res.spins.reshape(-1, 3)[ok])
+        header += ",wx,wy,wz"
+    data = np.column_stack(cols)[order]
 
     def w(f):
-        f.write("particle,t,x,y,z,vx,vy,vz\n")
-        np.savetxt(f, data, delimiter=",", fmt=["%d"] + ["%.9g"] * 7)
+        f.write(header + "\n")
+        np.savetxt(f, data, delimiter=",", fmt=["%d"] + ["%.9g"] * (data.shape[1] - 1))
     return _atomic_write(path, w)
 
 
@@ -61,7 +67,11 @@ def write_npz(res, path):
                   impacts=res.impacts, n_impacts=res.n_impacts, peak_force=res.peak_force,
                   re_max=res.re_max, final_x=res.final.x, final_v=res.final.v,
                   final_omega=res.final.omega,
-                  surface_names=np.array(res.surface_names or [""], dtype="U64"))
+                  surface_names=np.array(res.surface_names or [""], dtype="U64"),
+                  wall_tallies=(np.zeros((0, 0)) if res.wall_tallies is None
+                                else res.wall_tallies))
+    if res.spins is not None:
+        arrays["spins"] = res.spins
     return _atomic_write(path, lambda f: np.savez(f, **arrays), mode="wb")
 
 

@@ -32,7 +32,8 @@ except ModuleNotFoundError:  # Python 3.10
 __all__ = ["Scenario", "load_scenario", "parse_scenario"]
 
 RUN_KEYS = {"dt", "t_end", "record_every", "scheme", "contact_fraction", "clamp_normal",
-            "restitution_mode", "seed", "max_impacts", "threads", "name", "description"}
+            "restitution_mode", "seed", "max_impacts", "threads", "name", "description",
+            "record_spin"}
 FORCE_KEYS = {"drag", "voidage", "sphericity", "enabled", "gravity", "frame_omega", "cvm"}
 PARTICLE_KEYS = {"n", "diameter", "density", "material", "position", "positions", "box",
                  "velocity", "omega", "name"}
@@ -66,6 +67,13 @@ def _num(table, key, where, default=None, lo=None, hi=None, positive=False):
         raise _err(where, f"'{key}' = {v} outside [{lo}, {hi}]")
     limits.check(where, key, [v])
     return float(v)
+
+
+def _flag(table, key, where, default=False):
+    v = table.get(key, default)
+    if not isinstance(v, bool):
+        raise _err(where, f"'{key}' must be true or false, got {v!r}")
+    return v
 
 
 def _vec(table, key, where, default=None):
@@ -273,6 +281,7 @@ def parse_scenario(doc, base=Path(".")):
         clamp_normal=bool(run.get("clamp_normal", True)),
         restitution_mode=run.get("restitution_mode", "input"),
         max_impacts=int(_num(run, "max_impacts", "[run]", 32, lo=1)),
+        record_spin=_flag(run, "record_spin", "[run]"),
         drag=law.name, voidage=_num(fo, "voidage", "[forces]", 1.0),
         sphericity=_num(fo, "sphericity", "[forces]", 1.0), forces=tuple(enabled),
         gravity=_vec(fo, "gravity", "[forces]", (0, 0, -9.81)),
@@ -316,7 +325,7 @@ def parse_scenario(doc, base=Path(".")):
     particles = _particles(doc.get("particles"), rng)
     walls = _walls(doc.get("walls"), base)
     limits.check_memory(particles.n, int(round(steps)) // options["record_every"] + 1,
-                        len(walls), options["max_impacts"])
+                        len(walls), options["max_impacts"], options["record_spin"])
     return Scenario(str(run.get("name", "scenario")), field, fluid, particles, walls, options,
                     str(run.get("description", "")))
 

@@ -129,6 +129,7 @@ class TrackResult:
     info: dict = field(default_factory=dict)
     wall_tallies: np.ndarray = None  # (nw, N_TALLY): every impact, summed / maxed over particles
     wall_kinds: list = None          # wall type codes (outlets have no tallies)
+    spins: np.ndarray = None         # (nrec, n, 3) angular velocities, if record_spin; NaN after exit
 
     @property
     def n(self):
@@ -295,7 +296,8 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
           cvm=0.5, walls=(), record_every=1, scheme="analytic", contact_fraction=0.18,
           clamp_normal=True, restitution_mode="input", reach_factor=2.0, max_impacts=8,
           max_substeps=200000, threads=None, check_re_range=False, particle_contacts=None,
-          max_pair_contacts=12, driver="auto", contact_dt=None, neighbour_skin=None):
+          max_pair_contacts=12, driver="auto", contact_dt=None, neighbour_skin=None,
+          record_spin=False):
     """Track ``particles`` through field ``fld`` for ``t_end`` seconds with flow step ``dt``.
 
     ``drag``: a registered law (:mod:`fullmodels.dem.drag`); ``forces``: names from
@@ -318,7 +320,9 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     the general kernel (same physics; for cross-checks); ``"cell-list"`` runs particle contacts
     with the older driver (cell list rebuilt every sub-step, each pair from both sides, at most
     ``max_pair_contacts`` partners per particle with further ones ignored; for cross-checks).
-    Returns a :class:`TrackResult`.
+    ``record_spin``: also record the angular velocities with the trajectories
+    (``TrackResult.spins``; off by default: one more (nrec, n, 3) array). Every wall impact is
+    tallied per wall (``TrackResult.surface_tallies``). Returns a :class:`TrackResult`.
     """
     from . import kernels as K
     import numba
@@ -378,6 +382,7 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     w = particles.omega.copy()
     nrec = nsteps // record_every + 1
     rec = K.Records(rec_x=np.full((nrec, n, 3), np.nan), rec_v=np.full((nrec, n, 3), np.nan),
+                    rec_w=np.full((nrec if record_spin else 0, n, 3), np.nan),
                     spr=np.zeros((n, len(walls), 3)), incont=np.zeros((n, len(walls)), np.int64),
                     Fc=np.zeros((n, 3)), Tc=np.zeros((n, 3)), log=np.zeros((n, max_impacts, 5)),
                     nlog=np.zeros(n, np.int64), peak_force=np.zeros(n),
@@ -386,6 +391,8 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
                     tally=np.zeros((n, len(walls), _tallies.N_TALLY)))
     rec.rec_x[0] = x
     rec.rec_v[0] = v
+    if record_spin:
+        rec.rec_w[0] = w
     state = K.Particles(x, v, w, particles.d, particles.rho, particles.E, particles.nu,
                         np.ones(n, np.bool_))
     flow = K.Flow(fp, grid, dp, int(flags), float(cvm), g, Om, float(fluid.rho), float(fluid.mu),
@@ -461,4 +468,5 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     return TrackResult(times, rec.rec_x, rec.rec_v, final, particles.d.copy(), rec.exit_id,
                        rec.exit_t, names, rec.log, rec.nlog, rec.peak_force, rec.re_max,
                        rec.nsubsteps, float(nsteps * dt), info,
-                       wall_tallies=reduce_tallies(rec.tally), wall_kinds=list(wt))
+                       wall_tallies=reduce_tallies(rec.tally), wall_kinds=list(wt),
+                       spins=rec.rec_w if record_spin else None)

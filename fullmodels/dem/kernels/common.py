@@ -37,14 +37,18 @@ jit_call = numba.njit(cache=True, fastmath=FASTMATH, no_cpython_wrapper=True,
 
 
 @jit_inline
-def record_state(rec_x, rec_v, r, x, v, active, i0, i1):
-    """Record r of the positions and velocities of the active particles i0..i1-1 (the drivers'
+def record_state(rec_x, rec_v, rec_w, r, x, v, w, active, i0, i1):
+    """Record r of the positions and velocities (and spins, where ``rec_w`` has the records: it
+    is empty unless spins were asked for) of the active particles i0..i1-1 (the drivers'
     trajectory output)."""
+    spins = rec_w.shape[0] > r
     for i in range(i0, i1):
         if active[i]:
             for c in range(3):
                 rec_x[r, i, c] = x[i, c]
                 rec_v[r, i, c] = v[i, c]
+                if spins:
+                    rec_w[r, i, c] = w[i, c]
 
 
 # force flags (bit set), from the force registry

@@ -145,7 +145,8 @@ def advance_block(law, kind, i0, i1, solid, curved, p, fl, walls, st, rec):
         cnt += 1
         if cnt == record_every:
             cnt = 0
-            record_state(rec_x, rec_v, (step + 1) // record_every, x, v, active, i0, i1)
+            record_state(rec_x, rec_v, rec.rec_w, (step + 1) // record_every, x, v, w,
+                         active, i0, i1)
 
 
 def _make_launcher(LAW, KIND, PARALLEL):

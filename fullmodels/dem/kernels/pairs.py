@@ -97,7 +97,8 @@ def _make_pairs(LAW, KIND):
                         active[i] = False
                         leave[i] = False
             if (step + 1) % record_every == 0:
-                record_state(rec_x, rec_v, (step + 1) // record_every, x, v, active, 0, n)
+                record_state(rec_x, rec_v, rec.rec_w, (step + 1) // record_every, x, v, w,
+                             active, 0, n)
 
     return track_pairs
 

@@ -66,7 +66,8 @@ class Stepping(NamedTuple):
 
 
 class Records(NamedTuple):
-    """Outputs, written in place: recorded positions / velocities ``rec_x``, ``rec_v`` (nrec, n, 3);
+    """Outputs, written in place: recorded positions / velocities ``rec_x``, ``rec_v`` (nrec, n, 3)
+    and spins ``rec_w`` (nrec, n, 3, or 0 records when not asked for);
     wall springs ``spr`` (n, nw, 3), in-contact flags ``incont`` (n, nw); last contact force and
     torque ``Fc``, ``Tc`` (n, 3); impact log ``log`` (n, K, 5) with counts ``nlog``; peak contact
     force ``peak_force``; exit surface ``exit_id`` and time ``exit_t``; max Re ``re_max``; sub-steps
@@ -75,6 +76,7 @@ class Records(NamedTuple):
 
     rec_x: np.ndarray
     rec_v: np.ndarray
+    rec_w: np.ndarray
     spr: np.ndarray
     incont: np.ndarray
     Fc: np.ndarray

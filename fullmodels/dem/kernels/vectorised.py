@@ -89,6 +89,7 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
         wt, wp = walls.wt, walls.wp
         dt, nsteps, t0, record_every, nsub, reach_factor = st
         rec_x, rec_v, exit_id, exit_t = rec.rec_x, rec.rec_v, rec.exit_id, rec.exit_t
+        rec_w, w = rec.rec_w, p.w
         re_max, nsubsteps = rec.re_max, rec.nsubsteps
         # weights of gravity and buoyancy in the body-force acceleration
         gw0 = 1.0 if flags & F_GRAVITY else 0.0
@@ -317,11 +318,14 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
                 if cnt == record_every:
                     cnt = 0
                     rr = (step + 1) // record_every
+                    spins = rec_w.shape[0] > rr
                     for j in range(nb):
                         if S[_R_ACT, j] != 0.0:
                             for c in range(3):
                                 rec_x[rr, i0 + j, c] = S[_R_X + c, j]
                                 rec_v[rr, i0 + j, c] = S[_R_V + c, j]
+                                if spins:   # spins change only in contact sub-steps, in place
+                                    rec_w[rr, i0 + j, c] = w[i0 + j, c]
             for j in range(nb):
                 i = i0 + j
                 for c in range(3):

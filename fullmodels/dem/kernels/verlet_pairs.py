@@ -221,7 +221,8 @@ def _make_verlet_pairs(LAW, KIND, BALLISTIC, WALLS):
                         v[i, c] += 0.5 * h * Fc[i, c] / me[i]
                         w[i, c] += 0.5 * h * Tc[i, c] / I[i]
             if (step + 1) % record_every == 0:
-                record_state(rec_x, rec_v, (step + 1) // record_every, x, v, active, 0, n)
+                record_state(rec_x, rec_v, rec.rec_w, (step + 1) // record_every, x, v, w,
+                             active, 0, n)
 
     return track_verlet_pairs
 

@@ -80,3 +80,24 @@ def test_erosion_indicators():
     assert at(16.845) > max(at(14.0), at(20.0))
     assert at(90.0) == 0.0 and at(60.0) == pytest.approx(0.25 / 3)   # cos^2(60)/3
     assert normal_energy_indicator(m, 2.0, 5.0) == 4.0
+
+
+def test_spins_recorded_with_the_trajectories_when_asked():
+    # the rolling-sphere set-up of test_contacts (same kernel variant): the spin follows v/R
+    steel = C.MATERIALS["steel-shi2025"]
+    glass = C.MATERIALS["glass-chung-ooi"]
+    d, v0 = 2e-3, 0.05
+    R = d / 2
+    wall = C.Plane((0, 0, 0), (0, 0, 1), contact=C.WallContact(steel, 0.3, 0.5, 0.05))
+    p = Particles.create([[0, 0, R * (1 - 1e-6)]], diameter=d, density=glass.rho,
+                         velocity=(v0, 0, 0), omega=(0, v0 / R, 0), material=glass)
+    kw = dict(forces=("gravity",), walls=[wall], dt=1e-4, t_end=0.02, record_every=50)
+    res = track(fields.Uniform(), VACUUM, p, record_spin=True, **kw)
+    assert res.spins.shape == res.positions.shape
+    assert res.spins[0, 0, 1] == v0 / R and res.spins[-1, 0, 1] == res.final.omega[0, 1]
+    np.testing.assert_allclose(res.spins[:, 0, 1] * R, res.velocities[:, 0, 0], rtol=0.02)
+    assert track(fields.Uniform(), VACUUM, p, **kw).spins is None
+    # the general driver (the plate-impacts example's variant) records them the same way
+    gen = track(fields.Uniform(), VACUUM, p, record_spin=True, driver="general", **kw)
+    assert gen.info["driver"] == "general" and res.info["driver"] == "vectorised"
+    np.testing.assert_allclose(gen.spins, res.spins, rtol=1e-6, atol=1e-9)
