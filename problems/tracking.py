@@ -19,7 +19,8 @@ SCENARIO = ParameterTable(
     Parameter("[run] dt", "s", 1e-12, 1e3, "time step"),
     Parameter("[run] t_end", "s", 1e-12, 1e8, "simulated time"),
     Parameter("[run] record_every", "1", 1, 1e12, "steps between recorded positions"),
-    Parameter("[run] max_impacts", "1", 1, 1e4, "wall impacts logged per particle"),
+    Parameter("[run] max_impacts", "1", 0, 1e4, "wall impacts logged per particle (0: no log; "
+              "the per-wall tallies count every impact)"),
     Parameter("[run] threads", "1", 1, 4096, "numba threads"),
     Parameter("[run] seed", "1", 0, 2 ** 63 - 1, "random seed of the particle positions"),
     Parameter("[forces] gravity", "m/s^2", -1e6, 1e6, "gravity (per component; 1e5 g)"),

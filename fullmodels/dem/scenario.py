@@ -280,7 +280,7 @@ def parse_scenario(doc, base=Path(".")):
         contact_fraction=_num(run, "contact_fraction", "[run]", 0.18, lo=1e-6, hi=1.0),
         clamp_normal=bool(run.get("clamp_normal", True)),
         restitution_mode=run.get("restitution_mode", "input"),
-        max_impacts=int(_num(run, "max_impacts", "[run]", 32, lo=1)),
+        max_impacts=int(_num(run, "max_impacts", "[run]", 32, lo=0)),
         record_spin=_flag(run, "record_spin", "[run]"),
         drag=law.name, voidage=_num(fo, "voidage", "[forces]", 1.0),
         sphericity=_num(fo, "sphericity", "[forces]", 1.0), forces=tuple(enabled),

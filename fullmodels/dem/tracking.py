@@ -320,7 +320,8 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     the general kernel (same physics; for cross-checks); ``"cell-list"`` runs particle contacts
     with the older driver (cell list rebuilt every sub-step, each pair from both sides, at most
     ``max_pair_contacts`` partners per particle with further ones ignored; for cross-checks).
-    ``record_spin``: also record the angular velocities with the trajectories
+    ``max_impacts``: impacts logged per particle (0: no log; the per-wall tallies count every
+    impact). ``record_spin``: also record the angular velocities with the trajectories
     (``TrackResult.spins``; off by default: one more (nrec, n, 3) array). Every wall impact is
     tallied per wall (``TrackResult.surface_tallies``). Returns a :class:`TrackResult`.
     """
@@ -363,6 +364,8 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     if not (0 <= cvm <= 1):
         raise ValueError(f"virtual-mass coefficient must be in [0, 1], got {cvm}")
     walls = tuple(walls)
+    if not (isinstance(max_impacts, (int, np.integer)) and max_impacts >= 0):
+        raise ValueError(f"max_impacts must be an integer >= 0, got {max_impacts!r}")
     wt, wp, wm, tris, names = _wall_arrays(walls, particles, restitution_mode)
     n = particles.n
     if particle_contacts is not None or (len(walls) and np.any(wt != K.W_OUTLET)):

@@ -31,11 +31,11 @@ def _bouncing(max_impacts):
 
 @pytest.fixture(scope="module")
 def runs():
-    return _bouncing(100), _bouncing(2)
+    return _bouncing(100), _bouncing(2), _bouncing(0)
 
 
 def test_tallies_equal_the_impact_log(runs):
-    full, _ = runs
+    full = runs[0]
     n = int(full.n_impacts[0])
     assert 5 < n < 100                                   # the log holds every impact
     log = full.impacts[0, :n]
@@ -56,13 +56,16 @@ def test_tallies_equal_the_impact_log(runs):
 
 
 def test_tallies_do_not_stop_at_the_log_cap(runs):
-    full, capped = runs
+    full, capped, unlogged = runs
     assert capped.impacts.shape[1] == 2 and capped.n_impacts[0] == full.n_impacts[0] > 2
     assert capped.surface_tallies() == full.surface_tallies()
+    assert unlogged.impacts.shape[1] == 0                  # the log is optional
+    assert unlogged.surface_tallies() == full.surface_tallies()
+    assert unlogged.ensemble()["impacts"]["v_n_mean"] is None
 
 
 def test_walls_of_one_name_are_pooled(runs):
-    full, _ = runs
+    full = runs[0]
     two = dataclasses.replace(full, wall_tallies=np.vstack([full.wall_tallies] * 2),
                               surface_names=["floor", "floor"], wall_kinds=[0, 0])
     a, b = full.surface_tallies()["floor"], two.surface_tallies()["floor"]
