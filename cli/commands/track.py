@@ -66,7 +66,11 @@ def _fmt_summary(name, s, files, group_lines=()):
     for wall, t in (s.get("surfaces") or {}).items():
         if t["impacts"]:
             er = ", ".join(f"{m} {v:.3g} J" for m, v in t["erosion"].items())
-            lines.append(f"  [{wall}] {t['impacts']} impacts, v_n mean {t['v_n']['mean']:.4g} / max "
+            ipp = t.get("impacts_per_particle") or {}
+            per = (f" ({with_error(ipp['mean'], ipp['stderr'])} per particle)"
+                   if ipp.get("mean") is not None else "")
+            lines.append(f"  [{wall}] {t['impacts']} impacts{per}, v_n mean "
+                         f"{with_error(t['v_n']['mean'], t['v_n']['stderr'])} / max "
                          f"{t['v_n']['max']:.4g} m/s, v_t mean {t['v_t']['mean']:.4g} m/s, "
                          f"energy {t['impact_energy_J']:.3g} J, peak force "
                          f"{t['peak_force_N']:.4g} N; erosion indicators: {er}")

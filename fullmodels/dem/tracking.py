@@ -130,6 +130,7 @@ class TrackResult:
     wall_tallies: np.ndarray = None  # (nw, N_TALLY): every impact, summed / maxed over particles
     wall_kinds: list = None          # wall type codes (outlets have no tallies)
     spins: np.ndarray = None         # (nrec, n, 3) angular velocities, if record_spin; NaN after exit
+    wall_impact_counts: np.ndarray = None  # (n, nw) impacts of each particle on each wall
 
     @property
     def n(self):
@@ -177,11 +178,14 @@ class TrackResult:
         from . import tally_layout as T
         from .erosion import erosion_model_names
 
-        pooled = {}
+        pooled, per_particle = {}, {}
         for k, name in enumerate(self.surface_names[:len(self.wall_tallies)]):
             if self.wall_kinds is not None and self.wall_kinds[k] == _c.Outlet.wtype:
                 continue
             row = self.wall_tallies[k]
+            if self.wall_impact_counts is not None:
+                counts = self.wall_impact_counts[:, k]
+                per_particle[name] = per_particle.get(name, 0.0) + counts
             if name in pooled:
                 acc = pooled[name]
                 acc[list(T.SUM_COLUMNS)] += row[list(T.SUM_COLUMNS)]
@@ -195,11 +199,20 @@ class TrackResult:
 
             def stats(s, s2, mx):
                 if c == 0:
-                    return {"mean": None, "rms": None, "max": None}
-                return {"mean": float(s / c), "rms": float(np.sqrt(s2 / c)), "max": float(mx)}
+                    return {"mean": None, "rms": None, "max": None, "stderr": None}
+                mean, ms = s / c, s2 / c
+                # standard error of the mean impact speed over the c impacts
+                se = (float(np.sqrt(max(ms - mean * mean, 0.0) / (c - 1))) if c > 1 else None)
+                return {"mean": float(mean), "rms": float(np.sqrt(ms)), "max": float(mx),
+                        "stderr": se}
 
+            pp = per_particle.get(name)
             out[name] = {
                 "impacts": int(round(c)),
+                # the rate a design compares: impacts per tracked particle, with its standard
+                # error over the particles (the sample)
+                "impacts_per_particle": (_stats.mean_error(pp) if pp is not None and len(pp)
+                                         else None),
                 "v_n": stats(r[T.T_VN], r[T.T_VN2], r[T.T_VN_MAX]),
                 "v_t": stats(r[T.T_VT], r[T.T_VT2], r[T.T_VT_MAX]),
                 "impact_energy_J": float(r[T.T_ENERGY]),
@@ -472,4 +485,5 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
                        rec.exit_t, names, rec.log, rec.nlog, rec.peak_force, rec.re_max,
                        rec.nsubsteps, float(nsteps * dt), info,
                        wall_tallies=reduce_tallies(rec.tally), wall_kinds=list(wt),
+                       wall_impact_counts=rec.tally[:, :, _tallies.T_COUNT].copy(),
                        spins=rec.rec_w if record_spin else None)

@@ -52,6 +52,8 @@ def test_tallies_equal_the_impact_log(runs):
     assert t["erosion"]["finnie"] == pytest.approx(
         sum(finnie_indicator(m, vn, vt) for vn, vt in log[:, 2:4]), rel=1e-12)
     assert set(t["erosion"]) == set(EROSION_MODELS)
+    assert t["v_n"]["stderr"] == pytest.approx(log[:, 2].std(ddof=1) / math.sqrt(n), rel=1e-6)
+    assert t["impacts_per_particle"]["mean"] == n and t["impacts_per_particle"]["n"] == 1
     assert full.ensemble()["surfaces"] == full.surface_tallies()
 
 
@@ -67,11 +69,14 @@ def test_tallies_do_not_stop_at_the_log_cap(runs):
 def test_walls_of_one_name_are_pooled(runs):
     full = runs[0]
     two = dataclasses.replace(full, wall_tallies=np.vstack([full.wall_tallies] * 2),
-                              surface_names=["floor", "floor"], wall_kinds=[0, 0])
+                              surface_names=["floor", "floor"], wall_kinds=[0, 0],
+                              wall_impact_counts=np.hstack([full.wall_impact_counts] * 2))
     a, b = full.surface_tallies()["floor"], two.surface_tallies()["floor"]
-    assert b["impacts"] == 2 * a["impacts"] and b["v_n"] == a["v_n"]
+    assert b["impacts"] == 2 * a["impacts"]
+    assert b["v_n"]["max"] == a["v_n"]["max"] and b["v_n"]["mean"] == pytest.approx(a["v_n"]["mean"])
     assert b["impact_energy_J"] == pytest.approx(2 * a["impact_energy_J"])
     assert b["peak_force_N"] == a["peak_force_N"]
+    assert b["impacts_per_particle"]["mean"] == 2 * a["impacts_per_particle"]["mean"]
 
 
 def test_erosion_indicators():
