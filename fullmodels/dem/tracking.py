@@ -169,7 +169,8 @@ class TrackResult:
 
     def surface_tallies(self):
         """{name: impact statistics} of every solid wall, walls of one name pooled (a wall
-        group): ``impacts``, ``v_n`` and ``v_t`` (mean, rms, max; m/s), ``impact_energy_J``
+        group): ``impacts``, ``impacts_per_particle`` (mean, standard error over the particles),
+        ``v_n`` and ``v_t`` (mean, rms, max, standard error of the mean; m/s), ``impact_energy_J``
         (sum of ½ m |v_rel|² at first contact), ``peak_force_N`` and ``erosion`` (the sum of
         each model's indicator, :mod:`fullmodels.dem.erosion`). Counted in the kernels at every
         impact: none is dropped, unlike the per-particle log (``max_impacts``)."""
