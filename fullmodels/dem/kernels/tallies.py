@@ -15,7 +15,7 @@ import numba
 from .. import erosion as _erosion
 from ..tally_layout import (N_TALLY, T_COUNT, T_ENERGY, T_EROSION, T_FORCE_MAX,  # noqa: F401
                             T_VN, T_VN2, T_VN_MAX, T_VT, T_VT2, T_VT_MAX)
-from .common import jit, jit_inline
+from .common import jit_inline
 
 _MODELS = sorted(_erosion.EROSION_MODELS.values(), key=lambda m: m.model_id)
 assert [m.model_id for m in _MODELS] == list(range(len(_MODELS)))
@@ -45,7 +45,8 @@ def _erosion_adder(functions):
     return link(0)
 
 
-_add_erosion = _erosion_adder(jit(m.indicator_fn) for m in _MODELS)
+# inlined into the chain: no dispatcher of their own to compile (one call site each)
+_add_erosion = _erosion_adder(jit_inline(m.indicator_fn) for m in _MODELS)
 
 
 @jit_inline
