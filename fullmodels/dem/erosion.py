@@ -33,11 +33,9 @@ FINNIE_K = 2.0
 
 def finnie_indicator(m, vn, vt):
     """m V^2 f(alpha) of Finnie (1960) with K = 2 (module docstring)."""
+    if vt <= 0.0:     # normal incidence (or no motion): no cutting
+        return 0.0
     v2 = vn * vn + vt * vt
-    if v2 <= 0.0:
-        return 0.0
-    if vt <= 0.0:
-        return 0.0
     t = vn / vt                      # tan(alpha)
     s2 = t * t / (1.0 + t * t)       # sin^2(alpha)
     if t <= FINNIE_K / 6.0:

@@ -179,23 +179,18 @@ class TrackResult:
         from . import tally_layout as T
         from .erosion import erosion_model_names
 
-        pooled, per_particle = {}, {}
+        groups, per_particle = {}, {}
         for k, name in enumerate(self.surface_names[:len(self.wall_tallies)]):
             if self.wall_kinds is not None and self.wall_kinds[k] == _c.Outlet.wtype:
                 continue
-            row = self.wall_tallies[k]
+            groups.setdefault(name, []).append(k)
             if self.wall_impact_counts is not None:
                 counts = self.wall_impact_counts[:, k]
                 per_particle[name] = per_particle.get(name, 0.0) + counts
-            if name in pooled:
-                acc = pooled[name]
-                acc[list(T.SUM_COLUMNS)] += row[list(T.SUM_COLUMNS)]
-                acc[list(T.MAX_COLUMNS)] = np.maximum(acc[list(T.MAX_COLUMNS)],
-                                                      row[list(T.MAX_COLUMNS)])
-            else:
-                pooled[name] = row.copy()
         out = {}
-        for name, r in pooled.items():
+        for name, ks in groups.items():
+            # walls of one name pool as the particles do: sums added, maxima maxed
+            r = reduce_tallies(self.wall_tallies[ks][:, None, :])[0]
             c = r[T.T_COUNT]
 
             def stats(s, s2, mx):
