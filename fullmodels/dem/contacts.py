@@ -37,7 +37,6 @@ collision at a given speed gets.
 from __future__ import annotations
 
 import math
-import struct
 from dataclasses import dataclass
 
 import numpy as np
@@ -261,30 +260,73 @@ class Cylinder:
 
 @dataclass(frozen=True)
 class TriangleSurface:
-    """A triangulated surface (``triangles (nt, 3, 3)``), two-sided; contact with the nearest
-    triangle. Cost is O(nt) per particle near the surface's bounding box. Keep |v| dt < R so a
-    particle cannot cross the surface within one flow step."""
+    """A triangulated surface (``triangles (nt, 3, 3)``), two-sided. A particle has one contact
+    per group of overlapping triangles whose normals (closest point to centre) lie within
+    ``merge_angle`` degrees of each other, at the deepest triangle of the group: a shared edge or
+    vertex, or the facets of a triangulated smooth surface, count once, the faces of a corner
+    sharper than 180° − ``merge_angle`` count separately; at most ``max_contacts`` at once (each
+    with its own tangential spring; more stop the run with an error). A uniform grid over the
+    triangles (:mod:`.mesh_index`, cell size ``cell_size``, default the larger of the largest
+    particle diameter) is built on the first run that uses the surface and kept for later runs
+    with the same cell size, so a particle tests the few triangles of its cell, not all ``nt``.
+    Keep |v| dt < R so a particle cannot cross the surface within one flow step."""
 
     triangles: np.ndarray
     name: str = "surface"
     contact: WallContact = WallContact()
+    cell_size: float = None
+    max_contacts: int = 3
+    merge_angle: float = 20.0
     wtype = 2
 
     def __post_init__(self):
         T = np.ascontiguousarray(np.asarray(self.triangles, float))
         if T.ndim != 3 or T.shape[1:] != (3, 3) or len(T) == 0:
             raise ValueError(f"triangles must have shape (nt, 3, 3), got {T.shape}")
+        if not np.isfinite(T).all():
+            raise ValueError("triangles must have finite coordinates")
         object.__setattr__(self, "triangles", T)
+        if self.cell_size is not None and not (self.cell_size > 0
+                                               and np.isfinite(self.cell_size)):
+            raise ValueError(f"cell_size must be a positive length, got {self.cell_size}")
+        if not (isinstance(self.max_contacts, (int, np.integer)) and 1 <= self.max_contacts <= 64):
+            raise ValueError(f"max_contacts must be an integer in [1, 64], got "
+                             f"{self.max_contacts!r}")
+        if not (0.0 <= self.merge_angle < 90.0):
+            raise ValueError(f"merge_angle must be in [0, 90) degrees, got {self.merge_angle}")
+        # grid indexes by cell size: built on a run's first use, reused by later runs
+        object.__setattr__(self, "_indexes", {})
 
     @classmethod
     def from_stl(cls, path, scale=1.0, **kw):
         return cls(read_stl(path) * scale, **kw)
 
-    def params(self, first):
+    def index(self, first, cell_offset, item_offset, particle_diameter):
+        """(wall row, cell starts, cell items) of this mesh in a run whose triangles before it
+        number ``first``, whose meshes before it have ``cell_offset`` cell starts and
+        ``item_offset`` items (the layout :func:`.kernels.wall_contact.wall_gap` reads)."""
+        from . import mesh_index
         T = self.triangles
+        h = (self.cell_size if self.cell_size is not None
+             else mesh_index.default_cell_size(T, particle_diameter))
+        if h not in self._indexes:
+            self._indexes[h] = mesh_index.build(T, h)
+        origin, dims, start, items, hb = self._indexes[h]
         lo = T.reshape(-1, 3).min(0)
         hi = T.reshape(-1, 3).max(0)
-        return np.array([first, len(T), *lo, *hi, 0, 0, 0, 0, 0, 0, 0], float)
+        row = np.array([first, len(T), *lo, *hi, hb, *origin, *dims, cell_offset,
+                        self.max_contacts, np.cos(np.radians(self.merge_angle))], float)
+        # offsets of a later mesh in the run; the first one's arrays are used as they are
+        return (row, start + item_offset if item_offset else start,
+                items + first if first else items)
+
+    def bounding_spheres(self):
+        """(nt, 4) centroid and radius per triangle (:func:`.mesh_index.bounding_spheres`),
+        computed once."""
+        if "spheres" not in self._indexes:
+            from . import mesh_index
+            self._indexes["spheres"] = mesh_index.bounding_spheres(self.triangles)
+        return self._indexes["spheres"]
 
 
 @dataclass(frozen=True)
@@ -304,47 +346,33 @@ class Outlet:
 
 
 def read_stl(path):
-    """Triangles (nt, 3, 3) from an ASCII or binary STL file."""
-    with open(path, "rb") as f:
-        data = f.read()
-    if len(data) >= 84:
-        nt = struct.unpack("<I", data[80:84])[0]
-        if len(data) == 84 + 50 * nt:
-            rec = np.frombuffer(data, dtype=np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)),
-                                                      ("a", "<u2")]), count=nt, offset=84)
-            return rec["v"].astype(float)
-    text = data.decode("ascii", errors="replace")
-    if not text.lstrip().lower().startswith("solid"):
-        raise ValueError(f"{path}: neither a binary STL (size mismatch) nor an ASCII STL")
-    verts = []
-    for line in text.splitlines():
-        p = line.split()
-        if p and p[0].lower() == "vertex":
-            verts.append([float(c) for c in p[1:4]])
-    if not verts or len(verts) % 3:
-        raise ValueError(f"{path}: ASCII STL with {len(verts)} vertices (not a multiple of 3)")
-    return np.asarray(verts, float).reshape(-1, 3, 3)
+    """Triangles (nt, 3, 3) from an ASCII or binary STL file (read by meshio)."""
+    import meshio
+    try:
+        # meshio tests the binary size with numpy scalars: garbage overflows them (harmless)
+        with np.errstate(over="ignore"):
+            mesh = meshio.read(path, file_format="stl")
+    except (OSError, ValueError, meshio.ReadError) as e:
+        raise ValueError(f"{path}: not a readable STL file ({e})") from e
+    cells = [c.data for c in mesh.cells if c.type == "triangle"]
+    if not cells:
+        raise ValueError(f"{path}: an STL file with no triangles (not an ASCII or binary STL?)")
+    return np.asarray(mesh.points, float)[np.concatenate(cells)]
 
 
-def write_stl_ascii(path, triangles, name="partrom"):
-    T = np.asarray(triangles, float)
-    with open(path, "w") as f:
-        f.write(f"solid {name}\n")
-        for t in T:
-            n = np.cross(t[1] - t[0], t[2] - t[0])
-            n = n / (np.linalg.norm(n) or 1.0)
-            f.write(f"  facet normal {n[0]:e} {n[1]:e} {n[2]:e}\n    outer loop\n")
-            for v in t:
-                f.write(f"      vertex {v[0]:.9e} {v[1]:.9e} {v[2]:.9e}\n")
-            f.write("    endloop\n  endfacet\n")
-        f.write(f"endsolid {name}\n")
+def _write_stl(path, triangles, binary):
+    import meshio
+    T = np.asarray(triangles, float).reshape(-1, 3, 3)
+    meshio.write_points_cells(str(path), T.reshape(-1, 3),
+                              [("triangle", np.arange(3 * len(T)).reshape(-1, 3))],
+                              file_format="stl", binary=binary)
+
+
+def write_stl_ascii(path, triangles):
+    """Write triangles (nt, 3, 3) as an ASCII STL file (meshio)."""
+    _write_stl(path, triangles, binary=False)
 
 
 def write_stl_binary(path, triangles):
-    T = np.asarray(triangles, np.float32)
-    rec = np.zeros(len(T), dtype=np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]))
-    rec["v"] = T
-    with open(path, "wb") as f:
-        f.write(b"partrom binary stl".ljust(80, b" "))
-        f.write(struct.pack("<I", len(T)))
-        f.write(rec.tobytes())
+    """Write triangles (nt, 3, 3) as a binary STL file (meshio; single precision)."""
+    _write_stl(path, triangles, binary=True)

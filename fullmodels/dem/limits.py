@@ -40,13 +40,16 @@ def check(where, key, values):
                              f"{describe(where, key)}")
 
 
-def check_memory(n_particles, n_records, n_walls, max_impacts, record_spin=False):
-    """Refuse a run whose per-particle arrays would exceed :data:`MAX_RUN_BYTES`."""
+def check_memory(n_particles, n_records, n_walls, max_impacts, record_spin=False, n_slots=None):
+    """Refuse a run whose per-particle arrays would exceed :data:`MAX_RUN_BYTES` (``n_slots``:
+    the walls' contact slots, one per wall unless a mesh has more)."""
     from .tally_layout import N_TALLY
 
-    # trajectories, the impact log, springs and contact flags, the per-wall tallies, the rest
+    n_slots = n_walls if n_slots is None else n_slots
+    # trajectories, the impact log, springs, normals and contact flags per slot, the per-wall
+    # tallies, the rest
     per_particle = 8 * ((3 if record_spin else 2) * 3 * n_records + 5 * max_impacts
-                        + (4 + N_TALLY) * n_walls + 40)
+                        + 7 * n_slots + N_TALLY * n_walls + 40)
     need = float(n_particles) * per_particle
     if need > MAX_RUN_BYTES:
         raise ValueError(

@@ -38,7 +38,8 @@ FORCE_KEYS = {"drag", "voidage", "sphericity", "enabled", "gravity", "frame_omeg
 PARTICLE_KEYS = {"n", "diameter", "density", "material", "position", "positions", "box",
                  "velocity", "omega", "name"}
 WALL_KEYS = {"type", "name", "point", "normal", "axis", "radius", "inside", "omega", "file",
-             "scale", "material", "restitution", "friction", "rolling_friction"}
+             "scale", "cell_size", "max_contacts", "merge_angle", "material", "restitution",
+             "friction", "rolling_friction"}
 
 
 def _err(where, msg):
@@ -246,9 +247,15 @@ def _walls(items, base):
             path = base / w["file"]
             if not path.exists():
                 raise _err(where, f"file not found: {path}")
-            walls.append(C.TriangleSurface.from_stl(path, _num(w, "scale", where, 1.0,
-                                                                 positive=True),
-                                                    name=name, contact=cc))
+            cell = _num(w, "cell_size", where, 0.0, lo=0.0)
+            slots = _num(w, "max_contacts", where, 3, lo=1, hi=64)
+            if slots != int(slots):
+                raise _err(where, f"'max_contacts' must be an integer, got {slots}")
+            walls.append(C.TriangleSurface.from_stl(
+                path, _num(w, "scale", where, 1.0, positive=True), name=name, contact=cc,
+                cell_size=cell if cell > 0 else None,
+                max_contacts=int(slots),
+                merge_angle=_num(w, "merge_angle", where, 20.0, lo=0.0, hi=89.0)))
         else:
             raise _err(where, f"unknown wall type {typ!r}; valid: cylinder, outlet, plane, stl")
     return tuple(walls)
@@ -325,7 +332,8 @@ def parse_scenario(doc, base=Path(".")):
     particles = _particles(doc.get("particles"), rng)
     walls = _walls(doc.get("walls"), base)
     limits.check_memory(particles.n, int(round(steps)) // options["record_every"] + 1,
-                        len(walls), options["max_impacts"], options["record_spin"])
+                        len(walls), options["max_impacts"], options["record_spin"],
+                        sum(getattr(w, "max_contacts", 1) for w in walls))
     return Scenario(str(run.get("name", "scenario")), field, fluid, particles, walls, options,
                     str(run.get("description", "")))
 

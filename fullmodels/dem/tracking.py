@@ -22,12 +22,13 @@ from . import contacts as _c
 from . import drag as _drag
 from . import fields as _fields
 from . import forces as _forces
+from . import mesh_index as _mesh_index
 from . import statistics as _stats
 from . import tally_layout as _tallies
 
 __all__ = ["Fluid", "WATER", "AIR", "VACUUM", "Particles", "TrackResult", "track"]
 
-EXIT_NONE, EXIT_FIELD = -1, -2   # as kernels.common (numba-free here)
+EXIT_NONE, EXIT_FIELD, EXIT_CONTACTS = -1, -2, -3   # as kernels.common (numba-free here)
 
 
 @dataclass(frozen=True)
@@ -261,17 +262,24 @@ class TrackResult:
 
 def _wall_arrays(walls, particles, restitution_mode):
     wt, wp, wm, tris, names = [], [], [], [], []
-    ntri = 0
+    starts, items, spheres = [], [], []
+    ntri = ncell = nitem = 0
+    dmax = float(np.max(particles.d)) if len(particles.d) else 0.0
     for wall in walls:
         names.append(wall.name)
         wt.append(wall.wtype)
         if wall.wtype == 2:
-            prm = wall.params(ntri)
+            prm, start, item = wall.index(ntri, ncell, nitem, dmax)
             tris.append(wall.triangles)
+            spheres.append(wall.bounding_spheres())
+            starts.append(start)
+            items.append(item)
             ntri += len(wall.triangles)
+            ncell += len(start)
+            nitem += len(item)
         else:
             prm = wall.params()
-        row = np.zeros(16)
+        row = np.zeros(20)
         row[:len(prm)] = prm
         wp.append(row)
         cc = wall.contact
@@ -287,10 +295,20 @@ def _wall_arrays(walls, particles, restitution_mode):
                              f"{restitution_mode!r}")
         wm.append([cc.material.E, cc.material.nu, beta, cc.friction, cc.rolling_friction])
     wt = np.array(wt, np.int64)
-    wp = np.array(wp, float).reshape(len(walls), 16)
+    wp = np.array(wp, float).reshape(len(walls), 20)
     wm = np.array(wm, float).reshape(len(walls), 5)
-    tris = np.concatenate(tris) if tris else np.zeros((0, 3, 3))
-    return wt, wp, wm, np.ascontiguousarray(tris), names
+    # contact slots: one per wall, max_contacts per mesh
+    nslot = [int(w.max_contacts) if w.wtype == 2 else 1 for w in walls]
+    slot0 = np.concatenate([[0], np.cumsum(nslot)]).astype(np.int64)
+    if not tris:
+        return wt, wp, wm, None, names, slot0
+    # (triangles, cell starts, cell items, bounding spheres): kernels.state.Meshes
+    def joined(parts):
+        return parts[0] if len(parts) == 1 else np.concatenate(parts)
+
+    triangles = np.ascontiguousarray(joined(tris))
+    meshes = (triangles, joined(starts), joined(items), joined(spheres))
+    return wt, wp, wm, meshes, names, slot0
 
 
 def contact_time_step(particles, fraction):
@@ -324,7 +342,7 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     contacts one particle may have; more raises ``RuntimeError`` (no contact is dropped).
     ``fluid``: :data:`VACUUM` for no fluid (gravity and contacts only; ``fld`` may then be None).
     ``driver``: ``"auto"`` runs the vectorised kernel (:func:`fullmodels.dem.kernels.free_kernel`)
-    where it applies (at most 8 walls, all planes or outlets, drag + gravity/buoyancy, inertial frame,
+    where it applies (at most 8 walls of any kind, drag + gravity/buoyancy, inertial frame,
     ``analytic`` scheme, no particle contacts) and the general one otherwise; ``"general"`` forces
     the general kernel (same physics; for cross-checks); ``"cell-list"`` runs particle contacts
     with the older driver (cell list rebuilt every sub-step, each pair from both sides, at most
@@ -375,7 +393,8 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     walls = tuple(walls)
     if not (isinstance(max_impacts, (int, np.integer)) and max_impacts >= 0):
         raise ValueError(f"max_impacts must be an integer >= 0, got {max_impacts!r}")
-    wt, wp, wm, tris, names = _wall_arrays(walls, particles, restitution_mode)
+    wt, wp, wm, tris, names, slot0 = _wall_arrays(walls, particles, restitution_mode)
+    nslot = int(slot0[-1])
     n = particles.n
     if particle_contacts is not None or (len(walls) and np.any(wt != K.W_OUTLET)):
         dtc = (contact_time_step(particles, contact_fraction) if contact_dt is None
@@ -395,7 +414,8 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     nrec = nsteps // record_every + 1
     rec = K.Records(rec_x=np.full((nrec, n, 3), np.nan), rec_v=np.full((nrec, n, 3), np.nan),
                     rec_w=np.full((nrec if record_spin else 0, n, 3), np.nan),
-                    spr=np.zeros((n, len(walls), 3)), incont=np.zeros((n, len(walls)), np.int64),
+                    spr=np.zeros((n, nslot, 3)), incont=np.zeros((n, nslot), np.int64),
+                    cnrm=np.zeros((n, nslot, 3)),
                     Fc=np.zeros((n, 3)), Tc=np.zeros((n, 3)), log=np.zeros((n, max_impacts, 5)),
                     nlog=np.zeros(n, np.int64), peak_force=np.zeros(n),
                     exit_id=np.full(n, EXIT_NONE, np.int64), exit_t=np.full(n, np.nan),
@@ -410,13 +430,16 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     flow = K.Flow(fp, grid, dp, int(flags), float(cvm), g, Om, float(fluid.rho), float(fluid.mu),
                   scheme == "midpoint")
     # no mesh: tris None, so that the kernels do not compile the mesh code
-    wall_set = K.Walls(wt, wp, wm, tris if len(tris) else None, bool(clamp_normal))
+    occupied = (np.zeros(1, np.uint8) if tris is None
+                else _mesh_index.occupied_bitmap(tris[1]))
+    wall_set = K.Walls(wt, wp, wm, None if tris is None else K.Meshes(*tris), bool(clamp_normal),
+                       slot0, occupied)
     stepping = K.Stepping(float(dt), nsteps, 0.0, record_every, nsub, float(reach_factor))
     nw = len(walls)
     free = (driver == "auto" and particle_contacts is None and scheme == "analytic"
             and not (flags & K.NEEDS_GRAD) and not np.any(Om != 0.0)
-            and nw <= K.MAX_FREE_WALLS
-            and bool(np.all((wt == K.W_PLANE) | (wt == K.W_OUTLET))))
+            and nw <= K.MAX_FREE_WALLS)
+    curved = bool(np.any((wt != K.W_PLANE) & (wt != K.W_OUTLET)))
     if particle_contacts is None:
         driver_used = "vectorised" if free else "general"
     else:
@@ -442,8 +465,9 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
         names = list(names) + ["particle"]
     nthreads = numba.get_num_threads() if threads is None else int(threads)
     if free:
-        # vectorised driver (plane walls and outlets or none; drag + body forces only)
-        run = K.free_kernel(law.law_id, kind, nw, parallel=n > K.FREE_BLOCK and nthreads > 1)
+        # vectorised driver (drag + body forces only; cylinders and meshes in a scalar stage)
+        run = K.free_kernel(law.law_id, kind, nw, parallel=n > K.FREE_BLOCK and nthreads > 1,
+                            curved=curved)
     elif particle_contacts is None:
         run = K.general_driver(law.law_id, kind, parallel=n > K.BLOCK and nthreads > 1,
                                solid_walls=int(np.sum(wt != K.W_OUTLET)),
@@ -464,6 +488,14 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
         raise RuntimeError(f"particle {pair_stats[1]} has {pair_stats[2]} touching contacts, more "
                            f"than max_pair_contacts = {max_pair_contacts}; raise it (<= 30) or "
                            f"check the overlaps (contact step, stiffness)")
+    stopped = np.flatnonzero(rec.exit_id == EXIT_CONTACTS)
+    if len(stopped):
+        i = int(stopped[0])
+        meshes = ", ".join(f"{w.name!r} (max_contacts = {w.max_contacts})" for w in walls
+                           if w.wtype == 2)
+        raise RuntimeError(f"{len(stopped)} particle(s) (first: {i}, at t = {rec.exit_t[i]:g} s) "
+                           f"touched more separate faces of a mesh wall than it has contact "
+                           f"slots: {meshes}; raise max_contacts or check the mesh")
     final = Particles(x, v, w, particles.d.copy(), particles.rho.copy(), particles.E.copy(),
                       particles.nu.copy())
     times = np.arange(nrec) * dt * record_every

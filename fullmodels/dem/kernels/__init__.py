@@ -24,6 +24,6 @@ from .flow_step import PHI_SERIES, cdre_vec  # noqa: F401
 from .general import BLOCK, general_driver  # noqa: F401
 from .pair_contact import count_overlaps  # noqa: F401
 from .pairs import pair_driver  # noqa: F401
-from .state import Flow, PairContacts, Particles, Records, Stepping, Walls  # noqa: F401
+from .state import Flow, Meshes, PairContacts, Particles, Records, Stepping, Walls  # noqa: F401
 from .vectorised import FREE_BLOCK, MAX_FREE_WALLS, free_kernel  # noqa: F401
 from .verlet_pairs import verlet_pair_driver  # noqa: F401

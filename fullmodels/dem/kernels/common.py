@@ -62,8 +62,9 @@ F_BUOYANCY = _forces.FORCES["buoyancy"].flag
 NEEDS_GRAD = F_PRESSURE | F_VMASS | F_SAFFMAN | F_MAGNUS | F_TORQUE
 # wall types (contacts.Plane/Cylinder/TriangleSurface/Outlet.wtype)
 W_PLANE, W_CYLINDER, W_MESH, W_OUTLET = 0, 1, 2, 3
-# exit codes of a particle (>= 0: index of the outlet it left through)
-EXIT_NONE, EXIT_FIELD = -1, -2
+# exit codes of a particle (>= 0: index of the outlet it left through; EXIT_CONTACTS: stopped, it
+# touched more groups of a mesh's triangles than the mesh has contact slots)
+EXIT_NONE, EXIT_FIELD, EXIT_CONTACTS = -1, -2, -3
 
 
 def registry_dispatch(functions, arity, inline=True):

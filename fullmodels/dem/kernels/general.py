@@ -19,7 +19,7 @@ import numba
 
 from .common import EXIT_FIELD, F_VMASS, FASTMATH, W_OUTLET, jit_call, record_state, variant_cache
 from .flow_step import flow_step
-from .wall_contact import gap_of, plane_gap, wall_contacts
+from .wall_contact import gap_of, plane_gap, quick_gap, wall_contacts
 
 BLOCK = 64   # particles advanced together step by step: independent work hides exp/pow latency
 
@@ -70,7 +70,7 @@ def advance_block(law, kind, i0, i1, solid, curved, p, fl, walls, st, rec):
     time); otherwise the number of solid walls. ``curved``: None when every wall is a plane or an
     outlet (no cylinder or mesh code compiled), otherwise the number of the others."""
     x, v, w, d, rho_p, active = p.x, p.v, p.w, p.d, p.rho, p.active
-    wt, wp, tris = walls.wt, walls.wp, walls.tris
+    wt, wp, tris, occ = walls.wt, walls.wp, walls.tris, walls.occupied
     dt, nsteps, t0, record_every, nsub, reach_factor = st
     flags, cvm, rho_f = fl.flags, fl.cvm, fl.rho_f
     rec_x, rec_v, exit_id, exit_t = rec.rec_x, rec.rec_v, rec.exit_id, rec.exit_t
@@ -91,7 +91,10 @@ def advance_block(law, kind, i0, i1, solid, curved, p, fl, walls, st, rec):
                 reach = reach_factor * sp * dt + 1e-3 * R
                 for k in range(nw):
                     if wt[k] != W_OUTLET:
-                        if gap_of(wt, wp, k, tris, x0, x1, x2, R, curved) < reach:
+                        known, gk = quick_gap(wt, wp, k, occ, x0, x1, x2, R)
+                        if not known:
+                            gk = gap_of(wt, wp, k, tris, x0, x1, x2, R, curved)
+                        if gk < reach:
                             near = True
                             break
             if not near:
@@ -108,7 +111,9 @@ def advance_block(law, kind, i0, i1, solid, curved, p, fl, walls, st, rec):
                             # outlets only (planes): the general wall code is not compiled
                             gk = plane_gap(wp, k, x0, x1, x2, R)
                         else:
-                            gk = gap_of(wt, wp, k, tris, x0, x1, x2, R, curved)
+                            known, gk = quick_gap(wt, wp, k, occ, x0, x1, x2, R)
+                            if not known:
+                                gk = gap_of(wt, wp, k, tris, x0, x1, x2, R, curved)
                         if wt[k] == W_OUTLET:
                             if gk + R < 0.0 and ex < 0:
                                 ex = k

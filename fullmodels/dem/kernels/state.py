@@ -40,17 +40,36 @@ class Flow(NamedTuple):
     midpoint: bool
 
 
+class Meshes(NamedTuple):
+    """The triangles of every mesh wall ``triangles`` (ntri, 3, 3), their grid index
+    (:mod:`fullmodels.dem.mesh_index`: cell ``c`` of a mesh whose cells start at offset ``o``, its
+    ``wp`` row, lists ``items[start[o + c]:start[o + c + 1]]``) and bounding spheres ``spheres``
+    (ntri, 4: centroid, radius)."""
+
+    triangles: np.ndarray
+    start: np.ndarray
+    items: np.ndarray
+    spheres: np.ndarray
+
+
 class Walls(NamedTuple):
-    """Wall types ``wt`` (nw,), parameters ``wp`` (nw, 16), materials ``wm`` (nw, 5: E, nu, beta,
-    friction, rolling friction), triangles ``tris`` (ntri, 3, 3) of the meshes (None without a
-    mesh: the mesh code is then not compiled), and ``clamp`` (the normal contact force clamped at
-    zero)."""
+    """Wall types ``wt`` (nw,), parameters ``wp`` (nw, 20), materials ``wm`` (nw, 5: E, nu, beta,
+    friction, rolling friction), the meshes' triangles and index ``tris`` (:class:`Meshes`; None
+    without a mesh: the mesh code is then not compiled), ``clamp`` (the normal contact force
+    clamped at zero), the contact slots of wall k ``slot0[k]:slot0[k + 1]`` (one per plane or
+    cylinder, ``max_contacts`` per mesh) in the springs and flags of :class:`Records`, and a bitmap
+    ``occupied`` (uint8) of the meshes' non-empty cells (bit ``g & 7`` of byte ``g >> 3`` for cell
+    ``g = o + c``, as in :class:`Meshes`; one zero byte without a mesh): small enough to stay in
+    cache where the cell starts of a large grid are not, and outside ``tris`` so that the reach
+    tests read it inline (a call that passes the :class:`Meshes` tuple costs ~0.1 us)."""
 
     wt: np.ndarray
     wp: np.ndarray
     wm: np.ndarray
-    tris: "np.ndarray | None"
+    tris: "Meshes | None"
     clamp: bool
+    slot0: np.ndarray
+    occupied: np.ndarray
 
 
 class Stepping(NamedTuple):
@@ -68,7 +87,8 @@ class Stepping(NamedTuple):
 class Records(NamedTuple):
     """Outputs, written in place: recorded positions / velocities ``rec_x``, ``rec_v`` (nrec, n, 3)
     and spins ``rec_w`` (nrec, n, 3, or 0 records when not asked for);
-    wall springs ``spr`` (n, nw, 3), in-contact flags ``incont`` (n, nw); last contact force and
+    wall springs ``spr`` (n, nslot, 3), in-contact flags ``incont`` (n, nslot) and contact normals
+    ``cnrm`` (n, nslot, 3) per contact slot (``Walls.slot0``); last contact force and
     torque ``Fc``, ``Tc`` (n, 3); impact log ``log`` (n, K, 5) with counts ``nlog``; peak contact
     force ``peak_force``; exit surface ``exit_id`` and time ``exit_t``; max Re ``re_max``; sub-steps
     taken ``nsubsteps`` (all (n,)); per-wall impact tallies ``tally`` (n, nw, N_TALLY,
@@ -79,6 +99,7 @@ class Records(NamedTuple):
     rec_w: np.ndarray
     spr: np.ndarray
     incont: np.ndarray
+    cnrm: np.ndarray
     Fc: np.ndarray
     Tc: np.ndarray
     log: np.ndarray

@@ -1,8 +1,8 @@
 """The vectorised driver: particles in blocks of ``FREE_BLOCK`` advanced stage by stage in short
-branch-free loops that LLVM vectorises, for runs with drag and body forces only, plane walls and
-outlets (at most ``MAX_FREE_WALLS``), an inertial frame and the 'analytic' scheme
-(:func:`free_kernel`). Same physics as the general driver (:mod:`.general`), whose sub-steps it
-calls near a wall.
+branch-free loops that LLVM vectorises, for runs with drag and body forces only, at most
+``MAX_FREE_WALLS`` walls (planes and outlets inline; cylinders and meshes through the general gap
+code, in a stage of their own), an inertial frame and the 'analytic' scheme (:func:`free_kernel`).
+Same physics as the general driver (:mod:`.general`), whose sub-steps it calls near a wall.
 """
 import math
 
@@ -10,11 +10,12 @@ import numba
 import numpy as np
 
 from .. import fastmath as _fm
-from .common import (EXIT_FIELD, F_BUOYANCY, F_GRAVITY, F_VMASS, FASTMATH, W_OUTLET, jit_inline,
-                     variant_cache)
+from .common import (EXIT_FIELD, F_BUOYANCY, F_GRAVITY, F_VMASS, FASTMATH, W_OUTLET, W_PLANE,
+                     jit_inline, variant_cache)
 from .flow_field import field_velocity
 from .flow_step import PHI_SERIES, cdre_sel, phi_sel, phi_small
 from .general import substeps
+from .wall_contact import gap_of, quick_gap
 
 
 FREE_BLOCK = 64   # particles per block of the free kernel (state (_NROWS, FREE_BLOCK) in L1)
@@ -24,7 +25,11 @@ FREE_BLOCK = 64   # particles per block of the free kernel (state (_NROWS, FREE_
 _R_X, _R_V, _R_CRE, _R_KB, _R_GA, _R_RMAX, _R_ACT, _R_FLAG = 0, 3, 6, 7, 8, 11, 12, 13
 _R_U, _R_RE, _R_B, _R_PHI, _R_RAD, _R_NEAR, _R_EX, _R_GMIN = 14, 17, 18, 19, 22, 23, 24, 25
 GAP_MARGIN = 1e-9   # [m] the post-step gaps are skipped for a block when provably > this
-_R_Y, _R_W, _NROWS = 26, 29, 32
+_R_Y, _R_W = 26, 29
+# curved walls: a lower bound of the lane's gap to every cylinder and mesh, lowered by each step's
+# displacement (gaps are 1-Lipschitz in the position), so those gaps are recomputed only when it
+# no longer exceeds the reach; < 0: recompute (start, after sub-steps)
+_R_CB, _NROWS = 32, 33
 MAX_FREE_WALLS = 8    # plane walls / outlets of the vectorised driver (a compile-time count)
 # lane codes after a step (row _R_FLAG): nothing to do, left the field, sub-steps, outlet exit
 _C_NONE, _C_FIELD, _C_SUB, _C_OUTLET = 0.0, 1.0, 2.0, 3.0
@@ -36,8 +41,9 @@ _NOOP_WALL = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0)
 @jit_inline
 def _wall_tuple(wt, wp, k):
     """(point, unit normal, type) of plane wall / outlet k as 7 scalars, type 1 solid, 0 outlet;
-    zeros with type -1 if k >= nw: a no-op wall (never near, never crossed)."""
-    if k >= wt.shape[0]:
+    zeros with type -1 if k >= nw or wall k is a cylinder or mesh: a no-op wall (never near, never
+    crossed; the curved walls have a stage of their own)."""
+    if k >= wt.shape[0] or (wt[k] != W_PLANE and wt[k] != W_OUTLET):
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0
     return (wp[k, 0], wp[k, 1], wp[k, 2], wp[k, 3], wp[k, 4], wp[k, 5],
             0.0 if wt[k] == W_OUTLET else 1.0)
@@ -59,9 +65,11 @@ def _after_plane(W, k, y0, y1, y2, R, hit, ex):
     return hit | ((W[6] > 0.5) & (gk < 0.0)), (float(k) if take else ex)
 
 
-def _make_free_kernel(LAW, KIND, NW, PARALLEL):
-    """Driver specialised to drag law ``LAW``, field kind ``KIND`` and number ``NW`` of plane walls
-    and outlets (0..MAX_FREE_WALLS), all compile-time constants of the closure, so ``cdre`` and
+def _make_free_kernel(LAW, KIND, NW, PARALLEL, CURVED):
+    """Driver specialised to drag law ``LAW``, field kind ``KIND``, number ``NW`` of walls
+    (0..MAX_FREE_WALLS) and ``CURVED`` (some are cylinders or meshes: their gaps are taken by the
+    general code in scalar lane loops of their own, the planes' stay inline and vectorised), all
+    compile-time constants of the closure, so ``cdre`` and
     ``field_eval`` fold to the one law / field: no per-particle dispatch. Same physics as
     the general driver (:mod:`.general`) in the case it covers (see :func:`free_kernel`).
 
@@ -83,6 +91,7 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
     def track_free(p, fl, walls, st, rec):
         # in the closure, so numba's on-disk cache keys the serial and parallel variants apart
         parallel_variant = PARALLEL  # noqa: F841
+        tris, occ = walls.tris, walls.occupied
         x, v, d, rho_p, active = p.x, p.v, p.d, p.rho, p.active
         fp, grid, dp, flags, cvm, g, rho_f, mu = (fl.fp, fl.grid, fl.dp, fl.flags, fl.cvm, fl.g,
                                                   fl.rho_f, fl.mu)
@@ -123,6 +132,7 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
                 S[_R_RMAX, j] = re_max[i]
                 S[_R_ACT, j] = 1.0 if active[i] else 0.0
                 S[_R_RAD, j] = 0.5 * d[i]
+                S[_R_CB, j] = -1.0
             # the walls as scalars (loop invariants of the lane loops)
             W0 = _wall_tuple(wt, wp, 0) if NW > 0 else _NOOP_WALL
             W1 = _wall_tuple(wt, wp, 1) if NW > 1 else _NOOP_WALL
@@ -181,6 +191,32 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
                         S[_R_NEAR, j] = 1.0 if near else 0.0
                         S[_R_GMIN, j] = gmin
                         S[_R_EX, j] = -1.0
+                if CURVED:
+                    # cylinders and meshes: their gaps (a lower bound far from a mesh) by the
+                    # general code, only where the lane's bound _R_CB is used up; 1-Lipschitz
+                    # like the planes', so GMIN stays a valid bound
+                    for j in range(nb):
+                        if S[_R_ACT, j] == 0.0:
+                            continue
+                        sp = math.sqrt(S[3, j] * S[3, j] + S[4, j] * S[4, j] + S[5, j] * S[5, j])
+                        R = S[_R_RAD, j]
+                        reach = reach_factor * sp * dt + 1e-3 * R
+                        gc = S[_R_CB, j]
+                        if gc <= reach:
+                            gc = 1e300
+                            for k in range(nw):
+                                if wt[k] != W_PLANE and wt[k] != W_OUTLET:
+                                    known, gk = quick_gap(wt, wp, k, occ, S[0, j], S[1, j],
+                                                          S[2, j], R)
+                                    if not known:
+                                        gk = gap_of(wt, wp, k, tris, S[0, j], S[1, j],
+                                                    S[2, j], R, nw)
+                                    gc = min(gc, gk)
+                            S[_R_CB, j] = gc
+                        if gc < reach:
+                            S[_R_NEAR, j] = 1.0
+                        if gc < S[_R_GMIN, j]:
+                            S[_R_GMIN, j] = gc
                 for j in range(FREE_BLOCK):
                     ok, u0, u1, u2 = field_velocity(KIND, fp, grid, S[0, j], S[1, j], S[2, j])
                     S[14, j], S[15, j], S[16, j] = u0, u1, u2
@@ -254,6 +290,25 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
                         nr = S[_R_NEAR, j]
                         S[_R_NEAR, j] = 2.0 if (hit & (nr == 0.0)) else nr
                         S[_R_EX, j] = ex
+                    if CURVED:
+                        for j in range(nb):
+                            if S[_R_ACT, j] == 0.0 or S[_R_NEAR, j] != 0.0:
+                                continue
+                            d0 = S[_R_Y, j] - S[0, j]
+                            d1 = S[_R_Y + 1, j] - S[1, j]
+                            d2 = S[_R_Y + 2, j] - S[2, j]
+                            if S[_R_CB, j] - GAP_MARGIN > math.sqrt(d0 * d0 + d1 * d1 + d2 * d2):
+                                continue      # still no curved wall within the step
+                            R = S[_R_RAD, j]
+                            for k in range(nw):
+                                if wt[k] != W_PLANE and wt[k] != W_OUTLET:
+                                    y0, y1, y2 = S[_R_Y, j], S[_R_Y + 1, j], S[_R_Y + 2, j]
+                                    known, gk = quick_gap(wt, wp, k, occ, y0, y1, y2, R)
+                                    if not known:
+                                        gk = gap_of(wt, wp, k, tris, y0, y1, y2, R, nw)
+                                    if gk < 0.0:
+                                        S[_R_NEAR, j] = 2.0
+                                        break
                 nspecial = 0
                 for j in range(FREE_BLOCK):
                     act = S[_R_ACT, j] != 0.0
@@ -274,6 +329,13 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
                     code = _C_SUB if (act & near) else code
                     nspecial += 0 if code == _C_NONE else 1
                     S[_R_FLAG, j] = code
+                    if CURVED:
+                        d0 = S[26, j] - S[0, j]
+                        d1 = S[27, j] - S[1, j]
+                        d2 = S[28, j] - S[2, j]
+                        dd = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+                        cb = S[_R_CB, j]
+                        S[_R_CB, j] = (cb - dd) if commit else (-1.0 if near else cb)
                     for c in range(3):
                         S[_R_X + c, j] = S[26 + c, j] if commit else S[_R_X + c, j]
                         S[_R_V + c, j] = S[29 + c, j] if commit else S[_R_V + c, j]
@@ -305,9 +367,14 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
                             ns = nsub[i]
                             nst[j] += ns
                             # LAW, KIND constants: the general driver's variant of substeps;
-                            # planes and outlets only (curved None)
-                            if substeps(LAW, KIND, i, ns, dt / ns, t, p, fl, walls, rec, m, me,
-                                        I, None):
+                            # planes and outlets only (curved None) unless CURVED
+                            if CURVED:
+                                stop = substeps(LAW, KIND, i, ns, dt / ns, t, p, fl, walls, rec,
+                                                m, me, I, nw)
+                            else:
+                                stop = substeps(LAW, KIND, i, ns, dt / ns, t, p, fl, walls, rec,
+                                                m, me, I, None)
+                            if stop:
                                 active[i] = False
                                 S[_R_ACT, j] = 0.0
                             for c in range(3):
@@ -340,12 +407,12 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL):
 _vectorised = variant_cache(_make_free_kernel)
 
 
-def free_kernel(law, kind, nwalls=0, parallel=True):
-    """The vectorised driver specialised to drag law id ``law``, field kind ``kind`` and the number
-    ``nwalls`` (<= MAX_FREE_WALLS) of plane walls and outlets, built on first use, compiled once
-    and cached on disk per (law, kind, wall count, parallel). It covers runs with at most
-    MAX_FREE_WALLS walls, all planes or outlets, with only drag, gravity and buoyancy (no force
-    that needs the velocity gradient),
+def free_kernel(law, kind, nwalls=0, parallel=True, curved=False):
+    """The vectorised driver specialised to drag law id ``law``, field kind ``kind``, the number
+    ``nwalls`` (<= MAX_FREE_WALLS) of walls and ``curved`` (some are cylinders or meshes), built
+    on first use, compiled once and cached on disk per (law, kind, wall count, parallel, curved).
+    It covers runs with at most MAX_FREE_WALLS walls, with only drag, gravity and buoyancy (no
+    force that needs the velocity gradient),
     in an inertial frame, with the ``analytic`` scheme; the general driver handles
     everything else. ``parallel=False``: the blocks of FREE_BLOCK particles one after the other
     (same results, no parallel region to compile)."""
@@ -353,7 +420,8 @@ def free_kernel(law, kind, nwalls=0, parallel=True):
         raise ValueError(f"free_kernel takes 0..{MAX_FREE_WALLS} walls, got {nwalls}")
     # compiled wall counts (fewer variants to compile): the missing walls are no-ops (zeros from
     # _wall_tuple: not solid, never crossed)
-    return _vectorised(law, kind, next(c for c in _WALL_COUNTS if c >= nwalls), bool(parallel))
+    return _vectorised(law, kind, next(c for c in _WALL_COUNTS if c >= nwalls), bool(parallel),
+                       bool(curved))
 
 
 _WALL_COUNTS = (0, 2, 6, MAX_FREE_WALLS)

@@ -20,7 +20,7 @@ from .common import EXIT_FIELD, F_GRAVITY, F_VMASS, FASTMATH, record_state, vari
 from .flow_step import flow_step
 from .hertz_mindlin import hertz_mindlin_inline, rolling_torque
 from .neighbours import build_neighbour_list, carry_pair_state, needs_rebuild
-from .wall_contact import gap_of, wall_contacts
+from .wall_contact import gap_of, quick_gap, touching, wall_contacts
 
 
 def _make_verlet_pairs(LAW, KIND, BALLISTIC, WALLS):
@@ -36,7 +36,8 @@ def _make_verlet_pairs(LAW, KIND, BALLISTIC, WALLS):
         contacts, number of list builds."""
         x, v, w, d, rho_p, Ep, nup, active = p
         flags, cvm, rho_f = fl.flags, fl.cvm, fl.rho_f
-        wt, wp, tris, clamp = walls.wt, walls.wp, walls.tris, walls.clamp
+        wt, wp, tris, clamp, slot0 = walls.wt, walls.wp, walls.tris, walls.clamp, walls.slot0
+        occ = walls.occupied
         incont = rec.incont
         dt, nsteps, t0, record_every = st.dt, st.nsteps, st.t0, st.record_every
         nsub_all = st.nsub.max()
@@ -192,8 +193,14 @@ def _make_verlet_pairs(LAW, KIND, BALLISTIC, WALLS):
                         # touches or was touching: the gaps alone are cheap (plane gaps inline)
                         near = False
                         for k in range(nw):
-                            if incont[i, k] != 0 or gap_of(wt, wp, k, tris, x[i, 0], x[i, 1],
-                                                           x[i, 2], R[i], nw) < 0.0:
+                            if touching(incont, slot0, i, k):
+                                near = True
+                                break
+                            known, gk = quick_gap(wt, wp, k, occ, x[i, 0], x[i, 1], x[i, 2],
+                                                  R[i])
+                            if not known:
+                                gk = gap_of(wt, wp, k, tris, x[i, 0], x[i, 1], x[i, 2], R[i], nw)
+                            if gk < 0.0:
                                 near = True
                                 break
                         if near:

@@ -7,7 +7,9 @@ velocity. The wall rows ``wp`` are built by the ``params()`` of :mod:`fullmodels
 """
 import math
 
-from .common import W_CYLINDER, W_OUTLET, W_PLANE, jit_call, jit_inline
+import numpy as np
+
+from .common import EXIT_CONTACTS, W_CYLINDER, W_MESH, W_OUTLET, W_PLANE, jit, jit_call, jit_inline
 from .hertz_mindlin import hertz_mindlin
 from .tallies import T_FORCE_MAX, tally_impact
 
@@ -89,27 +91,59 @@ def wall_gap(wt, wp, tris, x0, x1, x2, R, curved):
         vw1 = om * (ez * cx - ex * cz)
         vw2 = om * (ex * cy - ey * cx)
         return dist - R, nx, ny, nz, vw0, vw1, vw2, om * ex, om * ey, om * ez
-    # triangle mesh: wp[0], wp[1] = first triangle, count; wp[2:8] = bounding box
-    lo = int(wp[0])
-    cnt = int(wp[1])
-    bx = max(wp[2] - x0, 0.0, x0 - wp[5])
-    by = max(wp[3] - x1, 0.0, x1 - wp[6])
-    bz = max(wp[4] - x2, 0.0, x2 - wp[7])
-    best = math.sqrt(bx * bx + by * by + bz * bz)
-    if best > 4.0 * R + wp[8]:
-        return best - R, 1.0, 0.0, 0.0, z, z, z, z, z, z
-    best = 1e300
+    # triangle mesh: the nearest triangle (all its contacts: mesh_wall_contacts)
+    c, h, box = mesh_cell(wp, x0, x1, x2)
+    if c < 0:
+        return box - R, 1.0, 0.0, 0.0, z, z, z, z, z, z
+    d2, qx, qy, qz = _nearest_in_cell(tris, c, x0, x1, x2, h * h)
+    if d2 >= h * h:
+        return h - R, 1.0, 0.0, 0.0, z, z, z, z, z, z
+    dist = math.sqrt(d2)
+    if dist > 0.0:
+        return dist - R, (x0 - qx) / dist, (x1 - qy) / dist, (x2 - qz) / dist, z, z, z, z, z, z
+    return -R, 1.0, 0.0, 0.0, z, z, z, z, z, z
+
+
+@jit_call
+def _nearest_in_cell(tris, c, x0, x1, x2, best):
+    """(squared distance, closest point) of the nearest triangle of cell c nearer than
+    sqrt(``best``), or (``best``, 0, 0, 0) if none; a triangle whose bounding sphere is farther
+    than the best so far is skipped without computing its closest point."""
+    triangles, start, items, spheres = tris.triangles, tris.start, tris.items, tris.spheres
     qx = qy = qz = 0.0
-    for it in range(lo, lo + cnt):
-        cx, cy, cz = _closest_on_triangle(x0, x1, x2, tris[it])
+    for m in range(start[c], start[c + 1]):
+        it = items[m]
+        sx, sy, sz, sr = spheres[it, 0], spheres[it, 1], spheres[it, 2], spheres[it, 3]
+        dc = math.sqrt((x0 - sx) ** 2 + (x1 - sy) ** 2 + (x2 - sz) ** 2) - sr
+        if dc > 0.0 and dc * dc >= best:
+            continue
+        cx, cy, cz = _closest_on_triangle(x0, x1, x2, triangles[it])
         dd = (x0 - cx) ** 2 + (x1 - cy) ** 2 + (x2 - cz) ** 2
         if dd < best:
             best = dd
             qx, qy, qz = cx, cy, cz
-    dist = math.sqrt(best)
-    if dist > 0.0:
-        return dist - R, (x0 - qx) / dist, (x1 - qy) / dist, (x2 - qz) / dist, z, z, z, z, z, z
-    return -R, 1.0, 0.0, 0.0, z, z, z, z, z, z
+    return best, qx, qy, qz
+
+
+@jit_inline
+def mesh_cell(wp, x0, x1, x2):
+    """(cell of the point in the mesh's grid, or -1 when it is farther than the cell size h from
+    the mesh's bounding box; h; the box distance). Row ``wp`` (contacts.TriangleSurface.index):
+    wp[0], wp[1] first triangle and count, wp[2:8] bounding box, wp[8] h, wp[9:12] grid origin,
+    wp[12:15] grid dims, wp[15] offset of its cells in ``Meshes.start``, wp[16] max contacts,
+    wp[17] cosine of the merge angle. The cell lists every triangle within h of the point
+    (mesh_index), so a triangle not in it is farther than h."""
+    bx = max(wp[2] - x0, 0.0, x0 - wp[5])
+    by = max(wp[3] - x1, 0.0, x1 - wp[6])
+    bz = max(wp[4] - x2, 0.0, x2 - wp[7])
+    h = wp[8]
+    box = math.sqrt(bx * bx + by * by + bz * bz)
+    if box > h:
+        return -1, h, box
+    ix = min(max(int((x0 - wp[9]) / h), 0), int(wp[12]) - 1)
+    iy = min(max(int((x1 - wp[10]) / h), 0), int(wp[13]) - 1)
+    iz = min(max(int((x2 - wp[11]) / h), 0), int(wp[14]) - 1)
+    return int(wp[15]) + (ix * int(wp[13]) + iy) * int(wp[14]) + iz, h, box
 
 
 @jit_inline
@@ -121,75 +155,239 @@ def plane_gap(wp, k, x0, x1, x2, R):
 
 @jit_call
 def gap_of(wt, wp, k, tris, x0, x1, x2, R, curved):
-    """Gap of wall k only (as :func:`wall_gap`, same ``curved``), planes and outlets inline: the
-    per-step reach tests."""
+    """Gap of wall k only (as :func:`wall_gap`, same ``curved``): the reach tests, after
+    :func:`quick_gap` (inline) could not tell."""
     t = wt[k]
     if t == W_PLANE or t == W_OUTLET:
         return plane_gap(wp, k, x0, x1, x2, R)
     return wall_gap(t, wp[k], tris, x0, x1, x2, R, curved)[0]
 
 
+@jit_inline
+def quick_gap(wt, wp, k, occupied, x0, x1, x2, R):
+    """(True, gap) of a plane or outlet, (True, a lower bound of the gap) of a mesh that is far or
+    whose cell is empty (``occupied``: :class:`.state.Walls`), else (False, 0): then
+    :func:`gap_of`. Inline with three arrays only: a call that passes the :class:`.state.Meshes`
+    tuple, or an inlined function that takes it, costs ~0.1 us per particle (reference counts)."""
+    t = wt[k]
+    if t == W_PLANE or t == W_OUTLET:
+        return True, plane_gap(wp, k, x0, x1, x2, R)
+    if t == W_MESH:
+        return mesh_gap_bound(wp, k, occupied, x0, x1, x2, R)
+    return False, 0.0
+
+
+@jit_inline
+def mesh_gap_bound(wp, k, occupied, x0, x1, x2, R):
+    """(True, a lower bound of the gap) when the point is farther than the cell size h from mesh
+    k's box or its cell lists no triangle (most particles, from the mesh's row and the bitmap
+    alone), else (False, 0): the exact gap needs the cell's triangles."""
+    bx = max(wp[k, 2] - x0, 0.0, x0 - wp[k, 5])
+    by = max(wp[k, 3] - x1, 0.0, x1 - wp[k, 6])
+    bz = max(wp[k, 4] - x2, 0.0, x2 - wp[k, 7])
+    h = wp[k, 8]
+    box = math.sqrt(bx * bx + by * by + bz * bz)
+    if box > h:
+        return True, box - R
+    ix = min(max(int((x0 - wp[k, 9]) / h), 0), int(wp[k, 12]) - 1)
+    iy = min(max(int((x1 - wp[k, 10]) / h), 0), int(wp[k, 13]) - 1)
+    iz = min(max(int((x2 - wp[k, 11]) / h), 0), int(wp[k, 14]) - 1)
+    c = int(wp[k, 15]) + (ix * int(wp[k, 13]) + iy) * int(wp[k, 14]) + iz
+    if (occupied[c >> 3] >> (c & 7)) & 1 == 0:
+        return True, h - R
+    return False, 0.0
+
+
+@jit_call
+def _touch(i, k, sl, delta, n0, n1, n2, vw0, vw1, vw2, ow0, ow1, ow2, new, p, m, walls, rec, h,
+           t):
+    """Hertz–Mindlin force and torque of wall k on particle i through contact slot ``sl``
+    (its spring ``rec.spr[i, sl]``), overlap ``delta``, unit normal n from the wall to the
+    particle, wall velocity vw at the contact point and wall spin ow; ``new``: the contact began in
+    this sub-step (an impact: logged and tallied)."""
+    v, w, d, Ep, nup = p.v, p.w, p.d[i], p.E, p.nu
+    wm, clamp, log, nlog, tally = walls.wm, walls.clamp, rec.log, rec.nlog, rec.tally
+    R = 0.5 * d
+    K = log.shape[1]
+    # contact-point velocity relative to the wall: v + w x (-R n) - v_wall
+    vr0 = v[i, 0] - R * (w[i, 1] * n2 - w[i, 2] * n1) - vw0
+    vr1 = v[i, 1] - R * (w[i, 2] * n0 - w[i, 0] * n2) - vw1
+    vr2 = v[i, 2] - R * (w[i, 0] * n1 - w[i, 1] * n0) - vw2
+    # effective moduli (wall: wm = E, nu, beta, mu, mu_r)
+    Ew, nuw = wm[k, 0], wm[k, 1]
+    Es = 1.0 / ((1 - nup[i] ** 2) / Ep[i] + (1 - nuw ** 2) / Ew)
+    Gs = 1.0 / (2 * (2 - nup[i]) * (1 + nup[i]) / Ep[i] + 2 * (2 - nuw) * (1 + nuw) / Ew)
+    if new:
+        vn = vr0 * n0 + vr1 * n1 + vr2 * n2
+        vt0, vt1, vt2 = vr0 - vn * n0, vr1 - vn * n1, vr2 - vn * n2
+        vt = math.sqrt(vt0 * vt0 + vt1 * vt1 + vt2 * vt2)
+        c = nlog[i]
+        if c < K:
+            log[i, c, 0] = t
+            log[i, c, 1] = k
+            log[i, c, 2] = -vn
+            log[i, c, 3] = vt
+            log[i, c, 4] = 0.0
+        nlog[i] = c + 1
+        tally_impact(tally, i, k, m, -vn, vt)
+    f0, f1, f2, t0, t1, t2, fn = hertz_mindlin(
+        delta, n0, n1, n2, vr0, vr1, vr2, w[i, 0] - ow0, w[i, 1] - ow1, w[i, 2] - ow2,
+        R, m, Es, Gs, wm[k, 2], wm[k, 3], wm[k, 4], clamp, h, rec.spr[i, sl], R, 0.1 * m * d * d)
+    c = nlog[i] - 1
+    if c < K and fn > log[i, c, 4]:
+        log[i, c, 4] = fn
+    if fn > rec.peak_force[i]:
+        rec.peak_force[i] = fn
+    if fn > tally[i, k, T_FORCE_MAX]:
+        tally[i, k, T_FORCE_MAX] = fn
+    return f0, f1, f2, t0, t1, t2
+
+
+@jit_call
+def mesh_wall_contacts(i, k, p, m, walls, rec, h, t, tris):
+    """Force and torque of mesh wall k on particle i: one contact per group of overlapping
+    triangles whose normals (closest point to centre) lie within the merge angle of each other,
+    at the deepest of them, each with its own spring slot (``walls.slot0[k]`` on, ``wp[16]`` of
+    them). So a triangle's edge or vertex shared by its neighbours, and the facets of a
+    triangulated smooth surface, count once; two faces of a corner count twice. Slots follow
+    their contact by normal from one sub-step to the next; a contact that matches none is an
+    impact. More contacts than slots: the particle is stopped with exit code EXIT_CONTACTS (the
+    tracker raises). ``tris`` None (no mesh in the run): nothing is compiled. Returns (F, T,
+    stopped)."""
+    z = 0.0
+    if tris is None:
+        return z, z, z, z, z, z, False
+    wp = walls.wp[k]
+    b = walls.slot0[k]
+    S = walls.slot0[k + 1] - b
+    x0, x1, x2 = p.x[i, 0], p.x[i, 1], p.x[i, 2]
+    R = 0.5 * p.d[i]
+    incont, cn, spr = rec.incont, rec.cnrm, rec.spr
+    F0 = F1 = F2 = T0 = T1 = T2 = 0.0
+    cosm = wp[17]
+    c, hc, box = mesh_cell(wp, x0, x1, x2)
+    if c >= 0:
+        triangles, start, items, spheres = tris.triangles, tris.start, tris.items, tris.spheres
+        for npass in range(S + 1):
+            # the deepest overlapping triangle not within the merge angle of a contact taken
+            # in an earlier pass (slots marked 2)
+            best = R * R
+            found = False
+            n0 = n1 = n2 = 0.0
+            for q in range(start[c], start[c + 1]):
+                it = items[q]
+                dc = math.sqrt((x0 - spheres[it, 0]) ** 2 + (x1 - spheres[it, 1]) ** 2
+                               + (x2 - spheres[it, 2]) ** 2) - spheres[it, 3]
+                if dc > 0.0 and dc * dc >= best:
+                    continue
+                cx, cy, cz = _closest_on_triangle(x0, x1, x2, triangles[it])
+                dd = (x0 - cx) ** 2 + (x1 - cy) ** 2 + (x2 - cz) ** 2
+                if dd < best and dd > 0.0:
+                    dist = math.sqrt(dd)
+                    m0, m1, m2 = (x0 - cx) / dist, (x1 - cy) / dist, (x2 - cz) / dist
+                    taken = False
+                    for sl in range(b, b + S):
+                        if incont[i, sl] == 2 and (m0 * cn[i, sl, 0] + m1 * cn[i, sl, 1]
+                                                   + m2 * cn[i, sl, 2]) > cosm:
+                            taken = True
+                            break
+                    if not taken:
+                        best = dd
+                        found = True
+                        n0, n1, n2 = m0, m1, m2
+            if not found:
+                break
+            if npass == S:
+                rec.exit_id[i] = EXIT_CONTACTS
+                return F0, F1, F2, T0, T1, T2, True
+            # the slot of this contact: the one it continues (nearest normal within the merge
+            # angle), else a free one, else the stale one farthest in normal
+            sel = -1
+            bc = cosm
+            for sl in range(b, b + S):
+                if incont[i, sl] == 1:
+                    cc = n0 * cn[i, sl, 0] + n1 * cn[i, sl, 1] + n2 * cn[i, sl, 2]
+                    if cc > bc:
+                        bc = cc
+                        sel = sl
+            new = sel < 0
+            if new:
+                bc = 2.0
+                for sl in range(b, b + S):
+                    if incont[i, sl] == 0:
+                        sel = sl
+                        break
+                    if incont[i, sl] == 1:
+                        cc = n0 * cn[i, sl, 0] + n1 * cn[i, sl, 1] + n2 * cn[i, sl, 2]
+                        if cc < bc:
+                            bc = cc
+                            sel = sl
+                spr[i, sel, 0] = spr[i, sel, 1] = spr[i, sel, 2] = 0.0
+            incont[i, sel] = 2
+            cn[i, sel, 0], cn[i, sel, 1], cn[i, sel, 2] = n0, n1, n2
+            f0, f1, f2, t0, t1, t2 = _touch(i, k, sel, R - math.sqrt(best), n0, n1, n2, z, z, z,
+                                            z, z, z, new, p, m, walls, rec, h, t)
+            F0 += f0
+            F1 += f1
+            F2 += f2
+            T0 += t0
+            T1 += t1
+            T2 += t2
+    # contacts not found again end (spring reset); the ones found stay in contact
+    for sl in range(b, b + S):
+        if incont[i, sl] == 1:
+            incont[i, sl] = 0
+            spr[i, sl, 0] = spr[i, sl, 1] = spr[i, sl, 2] = 0.0
+        elif incont[i, sl] == 2:
+            incont[i, sl] = 1
+    return F0, F1, F2, T0, T1, T2, False
+
+
+@jit_inline
+def touching(incont, slot0, i, k):
+    """Is particle i in contact with wall k (any of its slots)?"""
+    for sl in range(slot0[k], slot0[k + 1]):
+        if incont[i, sl] != 0:
+            return True
+    return False
+
+
 @jit_call
 def wall_contacts(i, p, m, walls, rec, h, t, curved):
     """Contact force and torque of all ``walls`` (:class:`.state.Walls`) on particle i of ``p``
     (mass m) over a sub-step h ending at time t; updates the springs, the impact log, the per-wall
-    tallies (:mod:`.tallies`) and the exit of ``rec`` (:class:`.state.Records`). ``curved`` as in :func:`wall_gap`. Returns (F0, F1, F2,
-    T0, T1, T2, exited)."""
-    x, v, w, d, Ep, nup = p.x, p.v, p.w, p.d[i], p.E, p.nu
-    wt, wp, wm, tris, clamp = walls.wt, walls.wp, walls.wm, walls.tris, walls.clamp
-    spr, incont, log, nlog = rec.spr, rec.incont, rec.log, rec.nlog
-    peakF, exit_id, tally = rec.peak_force, rec.exit_id, rec.tally
-    R = 0.5 * d
+    tallies (:mod:`.tallies`) and the exit of ``rec`` (:class:`.state.Records`). ``curved`` as in
+    :func:`wall_gap`. Returns (F0, F1, F2, T0, T1, T2, exited)."""
+    x = p.x
+    wt, wp, tris, slot0 = walls.wt, walls.wp, walls.tris, walls.slot0
+    spr, incont, exit_id = rec.spr, rec.incont, rec.exit_id
+    R = 0.5 * p.d[i]
     F0 = F1 = F2 = T0 = T1 = T2 = 0.0
     nw = wt.shape[0]
-    K = log.shape[1]
     for k in range(nw):
-        gap, n0, n1, n2, vw0, vw1, vw2, ow0, ow1, ow2 = wall_gap(wt[k], wp[k], tris,
-                                                                 x[i, 0], x[i, 1], x[i, 2], R,
-                                                                 curved)
-        if wt[k] == W_OUTLET:
-            if gap + R < 0.0:
-                exit_id[i] = k
+        if curved is not None and wt[k] == W_MESH:
+            f0, f1, f2, t0, t1, t2, stop = mesh_wall_contacts(i, k, p, m, walls, rec, h, t,
+                                                              tris)
+            if stop:
                 return F0, F1, F2, T0, T1, T2, True
-            continue
-        if gap >= 0.0:
-            if incont[i, k] != 0:
-                incont[i, k] = 0
-                spr[i, k, 0] = spr[i, k, 1] = spr[i, k, 2] = 0.0
-            continue
-        delta = -gap
-        # contact-point velocity relative to the wall: v + w x (-R n) - v_wall
-        vr0 = v[i, 0] - R * (w[i, 1] * n2 - w[i, 2] * n1) - vw0
-        vr1 = v[i, 1] - R * (w[i, 2] * n0 - w[i, 0] * n2) - vw1
-        vr2 = v[i, 2] - R * (w[i, 0] * n1 - w[i, 1] * n0) - vw2
-        # effective moduli (wall: wm = E, nu, beta, mu, mu_r)
-        Ew, nuw = wm[k, 0], wm[k, 1]
-        Es = 1.0 / ((1 - nup[i] ** 2) / Ep[i] + (1 - nuw ** 2) / Ew)
-        Gs = 1.0 / (2 * (2 - nup[i]) * (1 + nup[i]) / Ep[i] + 2 * (2 - nuw) * (1 + nuw) / Ew)
-        if incont[i, k] == 0:
-            incont[i, k] = 1
-            vn = vr0 * n0 + vr1 * n1 + vr2 * n2
-            vt0, vt1, vt2 = vr0 - vn * n0, vr1 - vn * n1, vr2 - vn * n2
-            vt = math.sqrt(vt0 * vt0 + vt1 * vt1 + vt2 * vt2)
-            c = nlog[i]
-            if c < K:
-                log[i, c, 0] = t
-                log[i, c, 1] = k
-                log[i, c, 2] = -vn
-                log[i, c, 3] = vt
-                log[i, c, 4] = 0.0
-            nlog[i] = c + 1
-            tally_impact(tally, i, k, m, -vn, vt)
-        f0, f1, f2, t0, t1, t2, fn = hertz_mindlin(
-            delta, n0, n1, n2, vr0, vr1, vr2, w[i, 0] - ow0, w[i, 1] - ow1, w[i, 2] - ow2,
-            R, m, Es, Gs, wm[k, 2], wm[k, 3], wm[k, 4], clamp, h, spr[i, k], R, 0.1 * m * d * d)
-        c = nlog[i] - 1
-        if c < K and fn > log[i, c, 4]:
-            log[i, c, 4] = fn
-        if fn > peakF[i]:
-            peakF[i] = fn
-        if fn > tally[i, k, T_FORCE_MAX]:
-            tally[i, k, T_FORCE_MAX] = fn
+        else:
+            gap, n0, n1, n2, vw0, vw1, vw2, ow0, ow1, ow2 = wall_gap(
+                wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R, curved)
+            if wt[k] == W_OUTLET:
+                if gap + R < 0.0:
+                    exit_id[i] = k
+                    return F0, F1, F2, T0, T1, T2, True
+                continue
+            sl = slot0[k]
+            if gap >= 0.0:
+                if incont[i, sl] != 0:
+                    incont[i, sl] = 0
+                    spr[i, sl, 0] = spr[i, sl, 1] = spr[i, sl, 2] = 0.0
+                continue
+            new = incont[i, sl] == 0
+            incont[i, sl] = 1
+            f0, f1, f2, t0, t1, t2 = _touch(i, k, sl, -gap, n0, n1, n2, vw0, vw1, vw2, ow0, ow1,
+                                            ow2, new, p, m, walls, rec, h, t)
         F0 += f0
         F1 += f1
         F2 += f2
@@ -197,3 +395,18 @@ def wall_contacts(i, p, m, walls, rec, h, t, curved):
         T1 += t1
         T2 += t2
     return F0, F1, F2, T0, T1, T2, False
+
+
+@jit
+def wall_gaps(wt, wp, tris, occupied, x, R):
+    """Gap and unit normal of wall row 0 of ``wt``/``wp`` (the per-particle :func:`wall_gap`) and
+    the gap of the drivers' reach tests (:func:`gap_of`), (n, 5), for every point of ``x`` (n, 3)
+    and radius ``R``: a vector entry point for the tests (mesh index against brute force,
+    triangulated against analytic walls)."""
+    out = np.empty((x.shape[0], 5))
+    for i in range(x.shape[0]):
+        g, n0, n1, n2 = wall_gap(wt[0], wp[0], tris, x[i, 0], x[i, 1], x[i, 2], R, 1)[:4]
+        out[i, 0], out[i, 1], out[i, 2], out[i, 3] = g, n0, n1, n2
+        known, g = quick_gap(wt, wp, 0, occupied, x[i, 0], x[i, 1], x[i, 2], R)
+        out[i, 4] = g if known else gap_of(wt, wp, 0, tris, x[i, 0], x[i, 1], x[i, 2], R, 1)
+    return out

@@ -173,6 +173,93 @@ def test_stl_surface_equals_plane(tmp_path):
 
 
 @pytest.mark.validation
+def test_triangulated_pipe_impact_equals_the_cylinder_wall():
+    # oblique impact on the inside of a pipe of 2560 x 4 facets (20480 triangles, through the grid
+    # index) against the analytic Cylinder: one impact each, the same rebound velocity within
+    # 2e-3 m/s and spin within 1 % (measured 2026-12-17: 1.3e-3 m/s, 0.4 %; the contact slides
+    # over a facet width 0.12 mm, so its normal turns in steps of 1.2 mrad instead of smoothly)
+    from fullmodels.dem import meshes
+    rub, steel = C.MATERIALS["rubber-shi2025"], C.MATERIALS["steel-shi2025"]
+    cc = C.WallContact(steel, 0.48, 0.16, 0.0)
+    out = []
+    for wall in (C.Cylinder((0, 0, 0), (0, 0, 1), radius=0.05, inside=True, contact=cc),
+                 C.TriangleSurface(meshes.tube(0.05, -0.02, 0.02, 2560, 4), contact=cc)):
+        p = Particles.create([[0.05 - 1.001e-3, 0, 0]], diameter=2e-3, density=1400,
+                             velocity=(1.0, 0.3, 0.2), material=rub)
+        out.append(track(fields.Uniform(), VACUUM, p, forces=(), walls=[wall], dt=1e-4,
+                         t_end=4e-3, contact_fraction=0.02))
+    np.testing.assert_allclose(out[1].final.v, out[0].final.v, rtol=0, atol=2e-3)
+    np.testing.assert_allclose(out[1].final.omega, out[0].final.omega, rtol=1e-2, atol=0.5)
+    assert out[0].n_impacts[0] == out[1].n_impacts[0] == 1
+
+
+def _corner_mesh(L=0.01):
+    """A floor (z = 0, 0 <= x <= 2L) and a wall (x = 0, 0 <= z <= 2L), |y| <= L, as one mesh of
+    four triangles: a concave corner along the y axis."""
+    f = [[0, -L, 0], [2 * L, -L, 0], [2 * L, L, 0], [0, L, 0]]
+    w = [[0, -L, 0], [0, L, 0], [0, L, 2 * L], [0, -L, 2 * L]]
+    quads = np.array([f, w], float)
+    return np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
+
+
+def _into_corner(walls, t_end=0.02):
+    rub = C.MATERIALS["rubber-shi2025"]
+    # touching both faces at the start, thrown into the corner: two contacts at once
+    p = Particles.create([[1e-3 - 2e-6, 0.001, 1e-3 - 2e-6]], diameter=2e-3, density=1400,
+                         velocity=(-0.4, 0.1, -0.6), omega=(0, 30, 0), material=rub)
+    return track(fields.Uniform(), VACUUM, p, forces=("gravity",), walls=walls, dt=1e-4,
+                 t_end=t_end, contact_fraction=0.05)
+
+
+@pytest.mark.validation
+def test_mesh_corner_has_a_contact_per_face_like_two_planes():
+    # a particle thrown into the concave corner of one mesh touches both faces at once (their
+    # normals are 90 degrees apart, beyond the merge angle) and moves as against two Plane walls;
+    # the diagonals the faces' two triangles share count once (an edge of both)
+    steel = C.MATERIALS["steel-shi2025"]
+    cc = C.WallContact(steel, 0.48, 0.16, 0.0)
+    planes = _into_corner([C.Plane((0, 0, 0), (0, 0, 1), "floor", cc),
+                           C.Plane((0, 0, 0), (1, 0, 0), "wall", cc)])
+    mesh = _into_corner([C.TriangleSurface(_corner_mesh(), "corner", cc)])
+    assert planes.n_impacts[0] >= 2 and mesh.n_impacts[0] == planes.n_impacts[0]
+    np.testing.assert_allclose(mesh.final.x, planes.final.x, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(mesh.final.v, planes.final.v, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(mesh.final.omega, planes.final.omega, rtol=0, atol=1e-5)
+    # both faces at once (the first sub-step), in both runs
+    first = planes.impacts[0][:2]
+    assert set(first[:, 1]) == {0, 1} and first[0, 0] == first[1, 0]
+    np.testing.assert_array_equal(mesh.impacts[0][:2, 0], first[:, 0])
+    assert mesh.surface_tallies()["corner"]["impacts"] == planes.n_impacts[0]
+    # one slot only: the second face would be dropped, so the run stops with an error
+    with pytest.raises(RuntimeError, match="max_contacts"):
+        _into_corner([C.TriangleSurface(_corner_mesh(), "corner", cc, max_contacts=1)])
+
+
+@pytest.mark.validation
+def test_mesh_convex_edge_is_one_contact_like_a_thin_cylinder():
+    # an impact on the convex edge where the two faces of a box meet (the edge is the nearest
+    # point of both faces' triangles: the same normal, one contact) against a cylinder of
+    # radius 1 nm along that edge
+    steel, rub = C.MATERIALS["steel-shi2025"], C.MATERIALS["rubber-shi2025"]
+    cc = C.WallContact(steel, 0.48, 0.16, 0.0)
+    L = 0.01
+    top = [[-2 * L, -L, 0], [0, -L, 0], [0, L, 0], [-2 * L, L, 0]]       # z = 0, x <= 0
+    side = [[0, -L, 0], [0, -L, -2 * L], [0, L, -2 * L], [0, L, 0]]    # x = 0, z <= 0
+    quads = np.array([top, side], float)
+    box = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
+    out = []
+    for wall in (C.Cylinder((0, 0, 0), (0, 1, 0), radius=1e-9, inside=False, contact=cc),
+                 C.TriangleSurface(box, "box", cc)):
+        p = Particles.create([[1.2e-3 * 0.7071, 0.0005, 1.2e-3 * 0.7071]], diameter=2e-3,
+                             density=1400, velocity=(-0.5, 0.2, -0.3), material=rub)
+        out.append(track(fields.Uniform(), VACUUM, p, forces=(), walls=[wall], dt=1e-4,
+                         t_end=3e-3, contact_fraction=0.05))
+    assert out[0].n_impacts[0] == out[1].n_impacts[0] == 1
+    np.testing.assert_allclose(out[1].final.v, out[0].final.v, rtol=0, atol=1e-5)
+    np.testing.assert_allclose(out[1].final.omega, out[0].final.omega, rtol=0, atol=1e-2)
+
+
+@pytest.mark.validation
 def test_cylinder_inside_and_rotating():
     # normal impact on the inside of a large pipe ~ plane; on a rotating hub the wall speed enters
     # the tangential contact: a particle at rest touching a spinning hub is dragged along +theta

@@ -164,3 +164,37 @@ def test_plane_walls_match_general_driver(outlet):
         ref = _maxdiff(q(pert), q(gen))
         assert _maxdiff(q(fast), q(gen)) <= 10.0 * ref + 1e-15 * np.nanmax(np.abs(q(gen)))
     np.testing.assert_allclose(fast.positions, gen.positions, rtol=1e-6, atol=1e-12)
+
+
+# validation step: the vectorised driver's variant with curved walls, and the general one's
+@pytest.mark.validation
+def test_mesh_and_cylinder_walls_match_general_driver():
+    # particles thrown about inside a triangulated pipe (grid index, multi-contact mesh code) with
+    # an analytic cylinder hub on its axis and a plane floor: the vectorised driver's curved-wall
+    # stage (reach bound kept per lane, lowered by each step's displacement) takes the same
+    # sub-step decisions as the general driver's gap tests, so impacts and sub-steps are equal
+    # and trajectories agree as in test_plane_walls_match_general_driver
+    from fullmodels.dem import meshes
+    cc = C.WallContact(C.MATERIALS["steel-shi2025"], 0.48, 0.16, 0.01)
+    walls = [C.TriangleSurface(meshes.tube(0.02, -0.03, 0.03, 96, 12), "pipe", cc),
+             C.Cylinder((0, 0, 0), (0, 0, 1), 0.004, False, 0.0, "hub", cc),
+             C.Plane((0, 0, -0.03), (0, 0, 1), "floor", cc)]
+    rng = np.random.default_rng(7)
+    n = 30
+    r = rng.uniform(0.006, 0.017, n)
+    th = rng.uniform(0, 2 * np.pi, n)
+    x = np.column_stack([r * np.cos(th), r * np.sin(th), rng.uniform(-0.02, 0.02, n)])
+    v = rng.normal(0.0, 0.4, (n, 3))
+    p = tracking.Particles.create(x, rng.uniform(5e-4, 2e-3, n), rng.uniform(1200.0, 3000.0, n),
+                                  velocity=v)
+    common = dict(dt=1e-3, t_end=0.2, drag="schiller-naumann", forces=("gravity", "buoyancy"),
+                  record_every=20, walls=walls, max_impacts=4)
+    fld = FIELDS["solid-body"]
+    fast = tracking.track(fld, tracking.WATER, p, **common)
+    gen = tracking.track(fld, tracking.WATER, p, driver="general", **common)
+    assert fast.info["driver"] == "vectorised" and gen.info["driver"] == "general"
+    tallies = fast.surface_tallies()
+    assert tallies["pipe"]["impacts"] > 5 and tallies["hub"]["impacts"] > 0
+    np.testing.assert_array_equal(fast.n_impacts, gen.n_impacts)
+    np.testing.assert_array_equal(fast.substeps, gen.substeps)
+    np.testing.assert_allclose(fast.positions, gen.positions, rtol=1e-6, atol=1e-12)

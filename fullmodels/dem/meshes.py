@@ -1,0 +1,24 @@
+"""Triangle meshes built in code (for tests, benchmarks and simple machines); files come through
+:func:`fullmodels.dem.contacts.read_stl`."""
+import numpy as np
+
+
+def tube(radius, z0, z1, n_theta, n_z, axis_point=(0.0, 0.0)):
+    """The lateral surface of a cylinder of ``radius`` about the z axis through ``axis_point``,
+    z0 <= z <= z1: ``n_theta`` facets round, ``n_z`` along, two triangles per quad
+    (2 n_theta n_z triangles, vertices on the circle: the facets lie inside it by at most
+    radius (1 - cos(pi / n_theta)))."""
+    if not (radius > 0 and z1 > z0 and n_theta >= 3 and n_z >= 1):
+        raise ValueError("tube needs radius > 0, z1 > z0, n_theta >= 3 and n_z >= 1")
+    th = np.linspace(0.0, 2 * np.pi, n_theta + 1)
+    z = np.linspace(z0, z1, n_z + 1)
+    ring = np.column_stack([axis_point[0] + radius * np.cos(th),
+                            axis_point[1] + radius * np.sin(th)])
+    P = np.empty((n_z + 1, n_theta + 1, 3))
+    P[..., :2] = ring[None]
+    P[..., 2] = z[:, None]
+    a, b = P[:-1, :-1], P[:-1, 1:]
+    c, d = P[1:, 1:], P[1:, :-1]
+    T = np.concatenate([np.stack([a, b, c], -2).reshape(-1, 3, 3),
+                        np.stack([a, c, d], -2).reshape(-1, 3, 3)])
+    return np.ascontiguousarray(T)

@@ -1,0 +1,114 @@
+"""The grid index over a mesh wall's triangles (fullmodels.dem.mesh_index) against brute force,
+and a triangulated cylinder against the analytic cylinder wall (only the gap kernel compiles)."""
+import numpy as np
+import pytest
+
+from fullmodels.dem import contacts as C
+from fullmodels.dem import mesh_index, meshes
+from fullmodels.dem.kernels.state import Meshes
+from fullmodels.dem.kernels.wall_contact import wall_gaps
+
+
+def _gaps(wall, X, R, dmax=None):
+    """Gap and normal of every point of X against ``wall`` through the kernels' wall_gap."""
+    if isinstance(wall, C.TriangleSurface):
+        row, start, items = wall.index(0, 0, 0, 2 * R if dmax is None else dmax)
+        tris = Meshes(wall.triangles, start, items, mesh_index.bounding_spheres(wall.triangles))
+        occupied = mesh_index.occupied_bitmap(start)
+    else:
+        row, tris, occupied = wall.params(), None, np.zeros(1, np.uint8)
+    wp = np.zeros((1, 20))
+    wp[0, :len(row)] = row
+    return wall_gaps(np.array([wall.wtype]), wp, tris, occupied, np.ascontiguousarray(X, float),
+                     R), row
+
+
+def _brute_distance(T, X):
+    """Distance of every point to the nearest triangle, by sampling nothing: the exact closest
+    point of each triangle in numpy (barycentric projection clipped to the edges)."""
+    best = np.full(len(X), np.inf)
+    for tri in T:
+        a, b, c = tri
+        # closest point on the triangle = on the plane if inside, else on the nearest edge
+        n = np.cross(b - a, c - a)
+        n /= np.linalg.norm(n)
+        p = X - np.outer((X - a) @ n, n)
+        inside = np.ones(len(X), bool)
+        for u, v in ((a, b), (b, c), (c, a)):
+            inside &= np.cross(v - u, p - u) @ n >= 0
+        d = np.where(inside, np.abs((X - a) @ n), np.inf)
+        for u, v in ((a, b), (b, c), (c, a)):
+            t = np.clip((X - u) @ (v - u) / ((v - u) @ (v - u)), 0, 1)
+            d = np.minimum(d, np.linalg.norm(X - (u + t[:, None] * (v - u)), axis=1))
+        best = np.minimum(best, d)
+    return best
+
+
+@pytest.mark.parametrize("mesh", ["tube", "soup"])
+def test_index_equals_brute_force_within_cell_and_bounds_it_beyond(mesh):
+    rng = np.random.default_rng(3)
+    if mesh == "tube":
+        T = meshes.tube(0.01, 0.0, 0.02, 24, 8)
+    else:   # random triangles of very different sizes, some spanning many cells
+        c = rng.uniform(0, 0.02, (60, 1, 3))
+        T = c + rng.normal(0, 1, (60, 3, 3)) * rng.choice([3e-4, 2e-3, 8e-3], (60, 1, 1))
+    X = rng.uniform(-0.012, 0.022, (4000, 3))
+    R = 2e-4
+    out, row = _gaps(C.TriangleSurface(T), X, R, dmax=2e-3)
+    h = row[8]
+    exact = _brute_distance(T, X)
+    near = exact <= h
+    assert near.sum() > 300 and (~near).sum() > 300
+    # within h of the mesh: the nearest triangle itself (same closest point, round-off only)
+    np.testing.assert_allclose(out[near, 0] + R, exact[near], rtol=0, atol=1e-12)
+    # farther: a lower bound of the distance that is still at least h (reach tests stay cheap)
+    assert np.all(out[~near, 0] + R <= exact[~near] + 1e-12)
+    assert np.all(out[~near, 0] + R >= h - 1e-12)
+    n = out[near, 1:4]
+    np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1.0, atol=1e-12)
+    # the reach tests' gap (inline fast path for far points and empty cells) is the same
+    np.testing.assert_array_equal(out[:, 4], out[:, 0])
+
+
+def test_cell_count_is_capped_by_growing_the_cell(monkeypatch):
+    T = meshes.tube(0.01, 0.0, 0.02, 24, 8)
+    monkeypatch.setattr(mesh_index, "MAX_CELLS", 500)
+    origin, dims, start, items, h = mesh_index.build(T, 1e-4)
+    assert np.prod(dims) <= 500 and h > 1e-4 and len(start) == np.prod(dims) + 1
+    X = np.random.default_rng(0).uniform(-0.012, 0.022, (500, 3))
+    out, row = _gaps(C.TriangleSurface(T, cell_size=1e-4), X, 1e-4)
+    near = _brute_distance(T, X) <= row[8]
+    np.testing.assert_allclose(out[near, 0] + 1e-4, _brute_distance(T, X[near]), atol=1e-12)
+
+
+def test_bad_meshes_and_cell_sizes_are_refused():
+    with pytest.raises(ValueError, match="cell_size"):
+        C.TriangleSurface(meshes.tube(0.01, 0, 0.01, 8, 2), cell_size=0.0)
+    with pytest.raises(ValueError, match="finite"):
+        C.TriangleSurface(np.full((1, 3, 3), np.nan))
+    with pytest.raises(ValueError, match="cell size"):
+        mesh_index.build(meshes.tube(0.01, 0, 0.01, 8, 2), float("inf"))
+
+
+def test_triangulated_cylinder_gives_the_analytic_cylinder_contact():
+    # a particle inside a pipe of 256 facets: the facets lie inside the circle by at most
+    # sag = r (1 - cos(pi/256)) = 1.5 um, and the facet normal is within pi/256 of the radial one
+    # (centres kept inside the facets: between facet and arc the two-sided surface flips)
+    r, nth = 0.02, 256
+    sag = r * (1 - np.cos(np.pi / nth))
+    T = meshes.tube(r, -0.01, 0.01, nth, 8)
+    pipe = C.Cylinder((0, 0, 0), (0, 0, 1), radius=r, inside=True)
+    rng = np.random.default_rng(1)
+    th = rng.uniform(0, 2 * np.pi, 3000)
+    rad = r - rng.uniform(2 * sag, 1.5e-3, 3000)
+    X = np.column_stack([rad * np.cos(th), rad * np.sin(th), rng.uniform(-5e-3, 5e-3, 3000)])
+    R = 5e-4
+    mesh_out, row = _gaps(C.TriangleSurface(T), X, R)
+    cyl_out, _ = _gaps(pipe, X, R)
+    touching = cyl_out[:, 0] < 0
+    assert touching.sum() > 500
+    # the chords are nearer than the arc along the radius: the mesh gap is smaller, by <= sag
+    diff = mesh_out[touching, 0] - cyl_out[touching, 0]
+    assert np.all(diff <= 1e-12) and np.all(diff >= -sag - 1e-12)
+    cosang = np.sum(mesh_out[touching, 1:4] * cyl_out[touching, 1:4], axis=1)
+    assert np.all(cosang >= np.cos(np.pi / nth) - 1e-12)
