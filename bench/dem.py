@@ -38,7 +38,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))   # bench/settling_bed.py
 
 from fullmodels.dem import contacts as C  # noqa: E402
-from fullmodels.dem import fields, tracking  # noqa: E402
+from fullmodels.dem import fields, mesh_index, meshes, tracking  # noqa: E402
 
 RHO_F, MU = tracking.WATER.rho, tracking.WATER.mu
 D, RHO_P, DT, OMEGA = 1e-3, 1400.0, 1e-3, 2.0
@@ -198,21 +198,120 @@ def settling_bed(args):
     return out
 
 
+PIPE_RADII = (0.72, 0.8)   # x BOX: the outer particles start 1 mm from the pipe, or 5 mm
+
+
+def tube_mesh(radius=0.72, cell_size=None):
+    """The mesh-walls case's wall: a pipe of ``radius`` x BOX about the z axis (the particles
+    start at r < 0.7 BOX), |z| <= 4 BOX (longer than the particles settle in the run), 256 x 24
+    facets = 12288 triangles."""
+    T = meshes.tube(radius * BOX, -4 * BOX, 4 * BOX, 256, 24)
+    cc = C.WallContact(C.MATERIALS["steel-shi2025"], 0.48, 0.16, 0.01)
+    return C.TriangleSurface(T, "pipe", cc, cell_size=cell_size)
+
+
+def mesh_walls(args):
+    """1e4 particles in solid-body rotation inside a 12288-triangle pipe, 50 flow steps, against
+    the same run without walls and with an analytic ``Cylinder`` of the pipe's radius (one thread,
+    CPU time, best of --repeat); with the grid index (after) and with one cell holding every
+    triangle (before: each particle inside the mesh's box tests every triangle, as the engine did
+    without the index). Two pipe radii: the outer particles start 1 mm from the pipe (they drift
+    into reach of it and are sub-stepped, with the cylinder as with the mesh) or 5 mm. The index
+    is built on a surface's first run (here the compile warm-up) and reused by the timed runs; its
+    build time is measured on its own and reported, with the cost ratio it would add to one run."""
+    import json
+    n, steps = (2_000, 20) if args.quick else (10_000, 50)
+    load0 = os.getloadavg()[0]
+    p = make_particles(n)
+    fld = fields.SolidBodyRotation(OMEGA)
+    cc = C.WallContact(C.MATERIALS["steel-shi2025"], 0.48, 0.16, 0.01)
+
+    def run(walls, m, k):
+        kw = dict(dt=DT, t_end=k * DT, drag="schiller-naumann", record_every=k, walls=walls,
+                  max_impacts=1, threads=1)
+        q = tracking.Particles.create(p.x[:m], D, RHO_P)
+        tracking.track(fld, tracking.WATER, tracking.Particles.create(p.x[:4], D, RHO_P),
+                       **{**kw, "t_end": 2 * DT, "record_every": 2})          # compile / load
+        best = math.inf
+        for _ in range(args.repeat):
+            c = time.process_time()
+            res = tracking.track(fld, tracking.WATER, q, **kw)
+            best = min(best, time.process_time() - c)
+        return m * k / best, res
+
+    free, _ = run((), n, steps)
+    out = {"case": "mesh-walls", "particles": n, "flow_steps": steps, "rate_no_walls": free,
+           "pipes": []}
+    for radius in PIPE_RADII:
+        indexed = tube_mesh(radius)
+        T = indexed.triangles
+        cyl, _ = run([C.Cylinder((0, 0, 0), (0, 0, 1), radius * BOX, True, 0.0, "pipe", cc)], n,
+                     steps)
+        mesh, res = run([indexed], n, steps)
+        build = math.inf
+        for _ in range(max(2, args.repeat)):
+            c = time.process_time()
+            mesh_index.build(T, D)
+            build = min(build, time.process_time() - c)
+        t_free = n * steps / free
+        row = {"radius_m": radius * BOX, "triangles": len(T), "driver": res.info["driver"],
+               "rate_cylinder": cyl, "rate_mesh_indexed": mesh, "index_build_cpu_s": build,
+               "cost_ratio_mesh": free / mesh, "cost_ratio_cylinder": free / cyl,
+               "cost_ratio_mesh_with_build": (n * steps / mesh + build) / t_free,
+               "substeps_per_step": float(res.substeps.sum()) / (n * steps),
+               "impacts": int(res.n_impacts.sum())}
+        if radius == PIPE_RADII[0]:
+            # brute force is ~1e3x slower: fewer particles and steps, compared per particle-step
+            brute = tube_mesh(radius, cell_size=2.0 * float(np.linalg.norm(
+                np.ptp(T.reshape(-1, 3), 0))))
+            row["rate_mesh_brute_force"], _ = run([brute], max(200, n // 20), max(2, steps // 10))
+            row["cost_ratio_brute_force"] = free / row["rate_mesh_brute_force"]
+        out["pipes"].append(row)
+    out["load_average"] = [load0, os.getloadavg()[0]]
+    if args.json:
+        print(json.dumps(out))
+        return out
+    print(f"mesh walls: {n} particles, {steps} flow steps, one thread; rates in particle-steps "
+          f"per CPU s; cost = no-walls rate / rate")
+    print(f"  no walls                      {free:9.3g}")
+    for row in out["pipes"]:
+        ok = "PASS" if row["cost_ratio_mesh"] <= 3 else "FAIL"
+        print(f"  pipe r = {row['radius_m'] * 1e3:.0f} mm, {row['triangles']} triangles "
+              f"({row['driver']} driver), {row['substeps_per_step']:.3f} sub-steps per step, "
+              f"{row['impacts']} impacts:")
+        print(f"    analytic cylinder           {row['rate_cylinder']:9.3g}   cost "
+              f"x{row['cost_ratio_cylinder']:.2f}")
+        print(f"    mesh, grid index            {row['rate_mesh_indexed']:9.3g}   cost "
+              f"x{row['cost_ratio_mesh']:.2f} ({ok} <= 3x); the index is built once per surface "
+              f"({row['index_build_cpu_s']:.3f} s; with it in the run: "
+              f"x{row['cost_ratio_mesh_with_build']:.1f})")
+        if "rate_mesh_brute_force" in row:
+            print(f"    mesh, brute force (before)  {row['rate_mesh_brute_force']:9.3g}   cost "
+                  f"x{row['cost_ratio_brute_force']:.0f}")
+    print(f"load average {out['load_average'][0]:.1f} before, {out['load_average'][1]:.1f} after")
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--case", choices=("throughput", "settling-bed"), default="throughput",
+    ap.add_argument("--case", choices=("throughput", "settling-bed", "mesh-walls"),
+                    default="throughput",
                     help="throughput: the one-way rates below; settling-bed: 4096 spheres in a box "
-                         "(bench/settling_bed.py)")
+                         "(bench/settling_bed.py); mesh-walls: 1e4 particles in a 12288-triangle "
+                         "pipe against no walls and an analytic cylinder")
     ap.add_argument("--reference", choices=("none", "lammps"), default="none",
                     help="settling-bed: also run the LAMMPS reference (optional lammps wheel)")
     ap.add_argument("--t-end", type=float, default=0.4, help="settling-bed: simulated time [s]")
     ap.add_argument("--skip-partrom", action="store_true", help="settling-bed: reference only")
-    ap.add_argument("--json", action="store_true", help="settling-bed: one JSON object")
+    ap.add_argument("--json", action="store_true",
+                    help="settling-bed, mesh-walls: one JSON object")
     ap.add_argument("--quick", action="store_true", help="1e4 and 1e5 particles, fewer steps")
     ap.add_argument("--repeat", type=int, default=2)
     args = ap.parse_args(argv)
     if args.case == "settling-bed":
         return settling_bed(args)
+    if args.case == "mesh-walls":
+        return mesh_walls(args)
     import numba
 
     sizes = (10_000, 100_000) if args.quick else (10_000, 1_000_000)
