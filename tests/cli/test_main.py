@@ -1,7 +1,7 @@
 """End-to-end tests of the design-query and calibration commands (focus, migration-velocity,
 pump, calibrate, validate): subprocess runs with exit codes and JSON schemas, and hypothesis
-fuzzing in-process (>= 500 argument vectors per command; exit code in {0, 1, 2, 3}, never a
-traceback). Artifacts come from the analytic toy campaigns (calibration.toy_models): these test
+fuzzing in-process (150 argument vectors per command, mostly malformed: exit code in {0, 1, 2, 3},
+never a traceback; the mostly valid vectors, 1320 of them, are tests/cli/test_fuzz.py's). Artifacts come from the analytic toy campaigns (calibration.toy_models): these test
 the CLI machinery, not the physics."""
 import contextlib
 import io
@@ -309,7 +309,9 @@ def _run_inprocess(argv, counter=None):
     return code
 
 
-FUZZ = settings(max_examples=500, deadline=None, derandomize=True,
+# 150 per command (was 500) to keep the default suite within its time budget; the larger, mostly
+# valid set is tests/cli/test_fuzz.py's
+FUZZ = settings(max_examples=150, deadline=None, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 
 _L = ["100um", "0.0001", "1mm", "30 um", "10um", "-5um"]

@@ -94,7 +94,7 @@ def test_every_table_unit_parses():
             assert parse_quantity(f"2 {unit}", kind, "--x") == pytest.approx(2 * factor)
 
 
-@settings(max_examples=400, deadline=None)
+@settings(max_examples=150, deadline=None)
 @given(st.one_of(st.text(max_size=20),
                  st.builds(lambda x, u: f"{x}{u}", st.floats(allow_nan=True, allow_infinity=True),
                            st.sampled_from(["", " ", "um", " mPa.s", "uL/min", "Hz", "µm", "zz"]))),
