@@ -269,7 +269,14 @@ class TriangleSurface:
     triangles (:mod:`.mesh_index`, cell size ``cell_size``, default the larger of the largest
     particle diameter) is built on the first run that uses the surface and kept for later runs
     with the same cell size, so a particle tests the few triangles of its cell, not all ``nt``.
-    Keep |v| dt < R so a particle cannot cross the surface within one flow step."""
+    Keep |v| dt < R so a particle cannot cross the surface within one flow step.
+
+    A mesh may move as a rigid body: ``triangles`` are its position at t = 0, and at time t a
+    point X of it is at a + Rot(omega t)(X - a) + v t + A sin(2 pi f t) (rotation by ``omega``
+    rad/s about ``axis`` through ``axis_point``, translation at ``velocity``, oscillation of
+    ``amplitude`` at ``frequency`` Hz); the wall's velocity at the contact point enters the
+    contact. The index stays in the mesh's own frame (built once). Several meshes move
+    independently (a rotor row beside a stator row); keep the wall's speed times dt below R."""
 
     triangles: np.ndarray
     name: str = "surface"
@@ -277,6 +284,12 @@ class TriangleSurface:
     cell_size: float = None
     max_contacts: int = 3
     merge_angle: float = 20.0
+    omega: float = 0.0
+    axis: tuple = (0.0, 0.0, 1.0)
+    axis_point: tuple = (0.0, 0.0, 0.0)
+    velocity: tuple = (0.0, 0.0, 0.0)
+    amplitude: tuple = (0.0, 0.0, 0.0)
+    frequency: float = 0.0
     wtype = 2
 
     def __post_init__(self):
@@ -294,8 +307,39 @@ class TriangleSurface:
                              f"{self.max_contacts!r}")
         if not (0.0 <= self.merge_angle < 90.0):
             raise ValueError(f"merge_angle must be in [0, 90) degrees, got {self.merge_angle}")
+        for name in ("axis_point", "velocity", "amplitude"):
+            vec = np.asarray(getattr(self, name), float)
+            if vec.shape != (3,) or not np.isfinite(vec).all():
+                raise ValueError(f"{name} must be 3 finite numbers, got {getattr(self, name)!r}")
+        _unit(self.axis, "mesh rotation axis")
+        if not (math.isfinite(self.omega) and math.isfinite(self.frequency)
+                and self.frequency >= 0.0):
+            raise ValueError(f"omega must be finite and frequency >= 0, got {self.omega}, "
+                             f"{self.frequency}")
         # grid indexes by cell size: built on a run's first use, reused by later runs
         object.__setattr__(self, "_indexes", {})
+
+    @property
+    def moving(self):
+        return bool(self.omega != 0.0 or np.any(np.asarray(self.velocity) != 0.0)
+                    or (self.frequency > 0.0 and np.any(np.asarray(self.amplitude) != 0.0)))
+
+    def motion(self):
+        """The 16 values of the row's motion part (``wp[18:34]``): moving flag, axis point, unit
+        axis, omega, velocity, amplitude, angular frequency 2 pi f and the largest speed of a
+        vertex (|omega| r_max + |v| + |A| 2 pi f: the reach tests' bound on how fast the mesh
+        comes closer)."""
+        if not self.moving:
+            return np.zeros(16)
+        a = np.asarray(self.axis_point, float)
+        e = _unit(self.axis, "mesh rotation axis")
+        wf = 2.0 * math.pi * self.frequency
+        r = self.triangles.reshape(-1, 3) - a
+        r_perp = np.linalg.norm(r - np.outer(r @ e, e), axis=1).max()
+        vmax = (abs(self.omega) * r_perp + np.linalg.norm(self.velocity)
+                + np.linalg.norm(self.amplitude) * wf)
+        return np.array([1.0, *a, *e, self.omega, *map(float, self.velocity),
+                         *map(float, self.amplitude), wf, vmax])
 
     @classmethod
     def from_stl(cls, path, scale=1.0, **kw):
@@ -311,14 +355,24 @@ class TriangleSurface:
              else mesh_index.default_cell_size(T, particle_diameter))
         if h not in self._indexes:
             self._indexes[h] = mesh_index.build(T, h)
+            self._indexes[h, "occupied"] = mesh_index.occupied_bitmap(self._indexes[h][2])
+        if "box" not in self._indexes:
+            self._indexes["box"] = (T.reshape(-1, 3).min(0), T.reshape(-1, 3).max(0))
         origin, dims, start, items, hb = self._indexes[h]
-        lo = T.reshape(-1, 3).min(0)
-        hi = T.reshape(-1, 3).max(0)
+        lo, hi = self._indexes["box"]
         row = np.array([first, len(T), *lo, *hi, hb, *origin, *dims, cell_offset,
-                        self.max_contacts, np.cos(np.radians(self.merge_angle))], float)
+                        self.max_contacts, np.cos(np.radians(self.merge_angle)),
+                        *self.motion()], float)
         # offsets of a later mesh in the run; the first one's arrays are used as they are
         return (row, start + item_offset if item_offset else start,
                 items + first if first else items)
+
+    def occupied(self, particle_diameter):
+        """The bitmap of non-empty cells of the index :meth:`index` uses for this diameter."""
+        from . import mesh_index
+        h = (self.cell_size if self.cell_size is not None
+             else mesh_index.default_cell_size(self.triangles, particle_diameter))
+        return self._indexes[h, "occupied"]
 
     def bounding_spheres(self):
         """(nt, 4) centroid and radius per triangle (:func:`.mesh_index.bounding_spheres`),

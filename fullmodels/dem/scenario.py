@@ -38,8 +38,8 @@ FORCE_KEYS = {"drag", "voidage", "sphericity", "enabled", "gravity", "frame_omeg
 PARTICLE_KEYS = {"n", "diameter", "density", "material", "position", "positions", "box",
                  "velocity", "omega", "name"}
 WALL_KEYS = {"type", "name", "point", "normal", "axis", "radius", "inside", "omega", "file",
-             "scale", "cell_size", "max_contacts", "merge_angle", "material", "restitution",
-             "friction", "rolling_friction"}
+             "scale", "cell_size", "max_contacts", "merge_angle", "velocity", "amplitude",
+             "frequency", "material", "restitution", "friction", "rolling_friction"}
 
 
 def _err(where, msg):
@@ -255,7 +255,13 @@ def _walls(items, base):
                 path, _num(w, "scale", where, 1.0, positive=True), name=name, contact=cc,
                 cell_size=cell if cell > 0 else None,
                 max_contacts=int(slots),
-                merge_angle=_num(w, "merge_angle", where, 20.0, lo=0.0, hi=89.0)))
+                merge_angle=_num(w, "merge_angle", where, 20.0, lo=0.0, hi=89.0),
+                # rigid motion: rotation about 'axis' through 'point', translation, oscillation
+                omega=_num(w, "omega", where, 0.0), axis=_vec(w, "axis", where, (0, 0, 1)),
+                axis_point=_vec(w, "point", where, (0, 0, 0)),
+                velocity=_vec(w, "velocity", where, (0, 0, 0)),
+                amplitude=_vec(w, "amplitude", where, (0, 0, 0)),
+                frequency=_num(w, "frequency", where, 0.0, lo=0.0)))
         else:
             raise _err(where, f"unknown wall type {typ!r}; valid: cylinder, outlet, plane, stl")
     return tuple(walls)

@@ -279,7 +279,7 @@ def _wall_arrays(walls, particles, restitution_mode):
             nitem += len(item)
         else:
             prm = wall.params()
-        row = np.zeros(20)
+        row = np.zeros(36)
         row[:len(prm)] = prm
         wp.append(row)
         cc = wall.contact
@@ -295,20 +295,24 @@ def _wall_arrays(walls, particles, restitution_mode):
                              f"{restitution_mode!r}")
         wm.append([cc.material.E, cc.material.nu, beta, cc.friction, cc.rolling_friction])
     wt = np.array(wt, np.int64)
-    wp = np.array(wp, float).reshape(len(walls), 20)
+    wp = np.array(wp, float).reshape(len(walls), 36)
     wm = np.array(wm, float).reshape(len(walls), 5)
     # contact slots: one per wall, max_contacts per mesh
     nslot = [int(w.max_contacts) if w.wtype == 2 else 1 for w in walls]
     slot0 = np.concatenate([[0], np.cumsum(nslot)]).astype(np.int64)
     if not tris:
-        return wt, wp, wm, None, names, slot0
+        return wt, wp, wm, None, names, slot0, np.zeros(1, np.uint8)
     # (triangles, cell starts, cell items, bounding spheres): kernels.state.Meshes
     def joined(parts):
         return parts[0] if len(parts) == 1 else np.concatenate(parts)
 
     triangles = np.ascontiguousarray(joined(tris))
     meshes = (triangles, joined(starts), joined(items), joined(spheres))
-    return wt, wp, wm, meshes, names, slot0
+    mesh_walls = [w for w in walls if w.wtype == 2]
+    # the bitmap of non-empty cells: the surface's own for one mesh, else of the joined starts
+    occupied = (mesh_walls[0].occupied(dmax) if len(mesh_walls) == 1
+                else _mesh_index.occupied_bitmap(meshes[1]))
+    return wt, wp, wm, meshes, names, slot0, occupied
 
 
 def contact_time_step(particles, fraction):
@@ -393,7 +397,7 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     walls = tuple(walls)
     if not (isinstance(max_impacts, (int, np.integer)) and max_impacts >= 0):
         raise ValueError(f"max_impacts must be an integer >= 0, got {max_impacts!r}")
-    wt, wp, wm, tris, names, slot0 = _wall_arrays(walls, particles, restitution_mode)
+    wt, wp, wm, tris, names, slot0, occupied = _wall_arrays(walls, particles, restitution_mode)
     nslot = int(slot0[-1])
     n = particles.n
     if particle_contacts is not None or (len(walls) and np.any(wt != K.W_OUTLET)):
@@ -430,8 +434,6 @@ def track(fld, fluid, particles, *, dt, t_end, drag="sphere-drag", voidage=1.0, 
     flow = K.Flow(fp, grid, dp, int(flags), float(cvm), g, Om, float(fluid.rho), float(fluid.mu),
                   scheme == "midpoint")
     # no mesh: tris None, so that the kernels do not compile the mesh code
-    occupied = (np.zeros(1, np.uint8) if tris is None
-                else _mesh_index.occupied_bitmap(tris[1]))
     wall_set = K.Walls(wt, wp, wm, None if tris is None else K.Meshes(*tris), bool(clamp_normal),
                        slot0, occupied)
     stepping = K.Stepping(float(dt), nsteps, 0.0, record_every, nsub, float(reach_factor))

@@ -91,10 +91,11 @@ def advance_block(law, kind, i0, i1, solid, curved, p, fl, walls, st, rec):
                 reach = reach_factor * sp * dt + 1e-3 * R
                 for k in range(nw):
                     if wt[k] != W_OUTLET:
-                        known, gk = quick_gap(wt, wp, k, occ, x0, x1, x2, R)
+                        known, gk = quick_gap(wt, wp, k, occ, x0, x1, x2, R, t)
                         if not known:
-                            gk = gap_of(wt, wp, k, tris, x0, x1, x2, R, curved)
-                        if gk < reach:
+                            gk = gap_of(wt, wp, k, tris, x0, x1, x2, R, curved, t)
+                        # a moving mesh comes closer by at most its fastest point's path
+                        if gk < reach + reach_factor * wp[k, 33] * dt:
                             near = True
                             break
             if not near:
@@ -111,9 +112,9 @@ def advance_block(law, kind, i0, i1, solid, curved, p, fl, walls, st, rec):
                             # outlets only (planes): the general wall code is not compiled
                             gk = plane_gap(wp, k, x0, x1, x2, R)
                         else:
-                            known, gk = quick_gap(wt, wp, k, occ, x0, x1, x2, R)
+                            known, gk = quick_gap(wt, wp, k, occ, x0, x1, x2, R, t + dt)
                             if not known:
-                                gk = gap_of(wt, wp, k, tris, x0, x1, x2, R, curved)
+                                gk = gap_of(wt, wp, k, tris, x0, x1, x2, R, curved, t + dt)
                         if wt[k] == W_OUTLET:
                             if gk + R < 0.0 and ex < 0:
                                 ex = k

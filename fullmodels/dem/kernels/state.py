@@ -53,7 +53,7 @@ class Meshes(NamedTuple):
 
 
 class Walls(NamedTuple):
-    """Wall types ``wt`` (nw,), parameters ``wp`` (nw, 20), materials ``wm`` (nw, 5: E, nu, beta,
+    """Wall types ``wt`` (nw,), parameters ``wp`` (nw, 36), materials ``wm`` (nw, 5: E, nu, beta,
     friction, rolling friction), the meshes' triangles and index ``tris`` (:class:`Meshes`; None
     without a mesh: the mesh code is then not compiled), ``clamp`` (the normal contact force
     clamped at zero), the contact slots of wall k ``slot0[k]:slot0[k + 1]`` (one per plane or

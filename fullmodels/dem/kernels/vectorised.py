@@ -96,6 +96,11 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL, CURVED):
         fp, grid, dp, flags, cvm, g, rho_f, mu = (fl.fp, fl.grid, fl.dp, fl.flags, fl.cvm, fl.g,
                                                   fl.rho_f, fl.mu)
         wt, wp = walls.wt, walls.wp
+        # a moving mesh (wp[:, 18]): its gap bound is not carried from step to step
+        moving = False
+        for k in range(wt.shape[0]):
+            if wp[k, 18] != 0.0:
+                moving = True
         dt, nsteps, t0, record_every, nsub, reach_factor = st
         rec_x, rec_v, exit_id, exit_t = rec.rec_x, rec.rec_v, rec.exit_id, rec.exit_t
         rec_w, w = rec.rec_w, p.w
@@ -207,11 +212,13 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL, CURVED):
                             for k in range(nw):
                                 if wt[k] != W_PLANE and wt[k] != W_OUTLET:
                                     known, gk = quick_gap(wt, wp, k, occ, S[0, j], S[1, j],
-                                                          S[2, j], R)
+                                                          S[2, j], R, t)
                                     if not known:
                                         gk = gap_of(wt, wp, k, tris, S[0, j], S[1, j],
-                                                    S[2, j], R, nw)
-                                    gc = min(gc, gk)
+                                                    S[2, j], R, nw, t)
+                                    # a moving mesh comes closer by at most its fastest
+                                    # point's path over the step
+                                    gc = min(gc, gk - reach_factor * wp[k, 33] * dt)
                             S[_R_CB, j] = gc
                         if gc < reach:
                             S[_R_NEAR, j] = 1.0
@@ -303,9 +310,10 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL, CURVED):
                             for k in range(nw):
                                 if wt[k] != W_PLANE and wt[k] != W_OUTLET:
                                     y0, y1, y2 = S[_R_Y, j], S[_R_Y + 1, j], S[_R_Y + 2, j]
-                                    known, gk = quick_gap(wt, wp, k, occ, y0, y1, y2, R)
+                                    known, gk = quick_gap(wt, wp, k, occ, y0, y1, y2, R,
+                                                          t + dt)
                                     if not known:
-                                        gk = gap_of(wt, wp, k, tris, y0, y1, y2, R, nw)
+                                        gk = gap_of(wt, wp, k, tris, y0, y1, y2, R, nw, t + dt)
                                     if gk < 0.0:
                                         S[_R_NEAR, j] = 2.0
                                         break
@@ -335,7 +343,8 @@ def _make_free_kernel(LAW, KIND, NW, PARALLEL, CURVED):
                         d2 = S[28, j] - S[2, j]
                         dd = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
                         cb = S[_R_CB, j]
-                        S[_R_CB, j] = (cb - dd) if commit else (-1.0 if near else cb)
+                        S[_R_CB, j] = (-1.0 if moving else (cb - dd)) if commit else (
+                            -1.0 if near else cb)
                     for c in range(3):
                         S[_R_X + c, j] = S[26 + c, j] if commit else S[_R_X + c, j]
                         S[_R_V + c, j] = S[29 + c, j] if commit else S[_R_V + c, j]

@@ -197,9 +197,10 @@ def _make_verlet_pairs(LAW, KIND, BALLISTIC, WALLS):
                                 near = True
                                 break
                             known, gk = quick_gap(wt, wp, k, occ, x[i, 0], x[i, 1], x[i, 2],
-                                                  R[i])
+                                                  R[i], ts + h)
                             if not known:
-                                gk = gap_of(wt, wp, k, tris, x[i, 0], x[i, 1], x[i, 2], R[i], nw)
+                                gk = gap_of(wt, wp, k, tris, x[i, 0], x[i, 1], x[i, 2], R[i], nw,
+                                            ts + h)
                             if gk < 0.0:
                                 near = True
                                 break

@@ -54,8 +54,59 @@ def _closest_on_triangle(px, py, pz, T):
     return ax + abx * v + acx * w, ay + aby * v + acy * w, az + abz * v + acz * w
 
 
+@jit_inline
+def mesh_frame(wp, x0, x1, x2, t):
+    """The point in the frame of a mesh that moves (``wp[18] != 0``; row layout in
+    :meth:`fullmodels.dem.contacts.TriangleSurface.index`): world X = a + Rot(Omega t)(X' - a) +
+    d(t), d(t) = v t + A sin(omega_f t) -> (x', cos Omega t, sin Omega t). At rest: the point."""
+    if wp[18] == 0.0:
+        return x0, x1, x2, 1.0, 0.0
+    ph = wp[32] * t
+    sn = math.sin(ph)
+    y0 = x0 - wp[26] * t - wp[29] * sn - wp[19]
+    y1 = x1 - wp[27] * t - wp[30] * sn - wp[20]
+    y2 = x2 - wp[28] * t - wp[31] * sn - wp[21]
+    th = wp[25] * t
+    c, s = math.cos(th), math.sin(th)
+    e0, e1, e2 = wp[22], wp[23], wp[24]
+    # Rodrigues' rotation by -th about e
+    ey = e0 * y0 + e1 * y1 + e2 * y2
+    cx, cy, cz = e1 * y2 - e2 * y1, e2 * y0 - e0 * y2, e0 * y1 - e1 * y0
+    q0 = y0 * c - cx * s + e0 * ey * (1.0 - c)
+    q1 = y1 * c - cy * s + e1 * ey * (1.0 - c)
+    q2 = y2 * c - cz * s + e2 * ey * (1.0 - c)
+    return q0 + wp[19], q1 + wp[20], q2 + wp[21], c, s
+
+
+@jit_inline
+def mesh_motion(wp, n0, n1, n2, x0, x1, x2, R, c, s, t):
+    """A mesh-frame normal turned into the world (rotation by +Omega t; ``c``, ``s`` from
+    :func:`mesh_frame`), and the wall's velocity at the contact point x - R n (world) and its
+    spin -> (n, v_wall, omega_wall); at rest: (n, 0, 0)."""
+    z = 0.0
+    if wp[18] == 0.0:
+        return n0, n1, n2, z, z, z, z, z, z
+    e0, e1, e2 = wp[22], wp[23], wp[24]
+    en = e0 * n0 + e1 * n1 + e2 * n2
+    cx, cy, cz = e1 * n2 - e2 * n1, e2 * n0 - e0 * n2, e0 * n1 - e1 * n0
+    m0 = n0 * c + cx * s + e0 * en * (1.0 - c)
+    m1 = n1 * c + cy * s + e1 * en * (1.0 - c)
+    m2 = n2 * c + cz * s + e2 * en * (1.0 - c)
+    ph = wp[32] * t
+    sn, cs = math.sin(ph), math.cos(ph)
+    # the contact point relative to the moved axis point a + d(t)
+    r0 = x0 - R * m0 - wp[19] - wp[26] * t - wp[29] * sn
+    r1 = x1 - R * m1 - wp[20] - wp[27] * t - wp[30] * sn
+    r2 = x2 - R * m2 - wp[21] - wp[28] * t - wp[31] * sn
+    om = wp[25]
+    vw0 = om * (e1 * r2 - e2 * r1) + wp[26] + wp[29] * wp[32] * cs
+    vw1 = om * (e2 * r0 - e0 * r2) + wp[27] + wp[30] * wp[32] * cs
+    vw2 = om * (e0 * r1 - e1 * r0) + wp[28] + wp[31] * wp[32] * cs
+    return m0, m1, m2, vw0, vw1, vw2, om * e0, om * e1, om * e2
+
+
 @jit_call
-def wall_gap(wt, wp, tris, x0, x1, x2, R, curved):
+def wall_gap(wt, wp, tris, x0, x1, x2, R, curved, t):
     """Gap (centre distance minus radius), unit normal from wall to particle, wall velocity at the
     contact point and wall angular velocity. ``curved`` None: every wall of the run is a plane or
     an outlet, and the cylinder and mesh code is not compiled (numba resolves ``is None`` of an
@@ -91,17 +142,23 @@ def wall_gap(wt, wp, tris, x0, x1, x2, R, curved):
         vw1 = om * (ez * cx - ex * cz)
         vw2 = om * (ex * cy - ey * cx)
         return dist - R, nx, ny, nz, vw0, vw1, vw2, om * ex, om * ey, om * ez
-    # triangle mesh: the nearest triangle (all its contacts: mesh_wall_contacts)
-    c, h, box = mesh_cell(wp, x0, x1, x2)
+    # triangle mesh: the nearest triangle (all its contacts: mesh_wall_contacts), found in the
+    # mesh's own frame
+    y0, y1, y2, cr, sr = mesh_frame(wp, x0, x1, x2, t)
+    c, h, box = mesh_cell(wp, y0, y1, y2)
     if c < 0:
         return box - R, 1.0, 0.0, 0.0, z, z, z, z, z, z
-    d2, qx, qy, qz = _nearest_in_cell(tris, c, x0, x1, x2, h * h)
+    d2, qx, qy, qz = _nearest_in_cell(tris, c, y0, y1, y2, h * h)
     if d2 >= h * h:
         return h - R, 1.0, 0.0, 0.0, z, z, z, z, z, z
     dist = math.sqrt(d2)
     if dist > 0.0:
-        return dist - R, (x0 - qx) / dist, (x1 - qy) / dist, (x2 - qz) / dist, z, z, z, z, z, z
-    return -R, 1.0, 0.0, 0.0, z, z, z, z, z, z
+        n0, n1, n2 = (y0 - qx) / dist, (y1 - qy) / dist, (y2 - qz) / dist
+    else:
+        n0, n1, n2 = 1.0, 0.0, 0.0
+    n0, n1, n2, vw0, vw1, vw2, ow0, ow1, ow2 = mesh_motion(wp, n0, n1, n2, x0, x1, x2, R, cr,
+                                                           sr, t)
+    return dist - R, n0, n1, n2, vw0, vw1, vw2, ow0, ow1, ow2
 
 
 @jit_call
@@ -154,26 +211,30 @@ def plane_gap(wp, k, x0, x1, x2, R):
 
 
 @jit_call
-def gap_of(wt, wp, k, tris, x0, x1, x2, R, curved):
-    """Gap of wall k only (as :func:`wall_gap`, same ``curved``): the reach tests, after
-    :func:`quick_gap` (inline) could not tell."""
-    t = wt[k]
-    if t == W_PLANE or t == W_OUTLET:
+def gap_of(wt, wp, k, tris, x0, x1, x2, R, curved, t):
+    """Gap of wall k only (as :func:`wall_gap`, same ``curved``) at time t: the reach tests,
+    after :func:`quick_gap` (inline) could not tell."""
+    kind = wt[k]
+    if kind == W_PLANE or kind == W_OUTLET:
         return plane_gap(wp, k, x0, x1, x2, R)
-    return wall_gap(t, wp[k], tris, x0, x1, x2, R, curved)[0]
+    return wall_gap(kind, wp[k], tris, x0, x1, x2, R, curved, t)[0]
 
 
 @jit_inline
-def quick_gap(wt, wp, k, occupied, x0, x1, x2, R):
+def quick_gap(wt, wp, k, occupied, x0, x1, x2, R, t):
     """(True, gap) of a plane or outlet, (True, a lower bound of the gap) of a mesh that is far or
     whose cell is empty (``occupied``: :class:`.state.Walls`), else (False, 0): then
     :func:`gap_of`. Inline with three arrays only: a call that passes the :class:`.state.Meshes`
     tuple, or an inlined function that takes it, costs ~0.1 us per particle (reference counts)."""
-    t = wt[k]
-    if t == W_PLANE or t == W_OUTLET:
+    kind = wt[k]
+    if kind == W_PLANE or kind == W_OUTLET:
         return True, plane_gap(wp, k, x0, x1, x2, R)
-    if t == W_MESH:
-        return mesh_gap_bound(wp, k, occupied, x0, x1, x2, R)
+    if kind == W_MESH:
+        if wp[k, 18] == 0.0:
+            return mesh_gap_bound(wp, k, occupied, x0, x1, x2, R)
+        # a moving mesh: in its own frame, where its box and grid are
+        y0, y1, y2 = mesh_frame(wp[k], x0, x1, x2, t)[:3]
+        return mesh_gap_bound(wp, k, occupied, y0, y1, y2, R)
     return False, 0.0
 
 
@@ -260,11 +321,12 @@ def mesh_wall_contacts(i, k, p, m, walls, rec, h, t, tris):
     wp = walls.wp[k]
     b = walls.slot0[k]
     S = walls.slot0[k + 1] - b
-    x0, x1, x2 = p.x[i, 0], p.x[i, 1], p.x[i, 2]
     R = 0.5 * p.d[i]
     incont, cn, spr = rec.incont, rec.cnrm, rec.spr
     F0 = F1 = F2 = T0 = T1 = T2 = 0.0
     cosm = wp[17]
+    # contacts found in the mesh's frame (normals and slots there too); forces in the world's
+    x0, x1, x2, cr, sr = mesh_frame(wp, p.x[i, 0], p.x[i, 1], p.x[i, 2], t)
     c, hc, box = mesh_cell(wp, x0, x1, x2)
     if c >= 0:
         triangles, start, items, spheres = tris.triangles, tris.start, tris.items, tris.spheres
@@ -325,8 +387,10 @@ def mesh_wall_contacts(i, k, p, m, walls, rec, h, t, tris):
                 spr[i, sel, 0] = spr[i, sel, 1] = spr[i, sel, 2] = 0.0
             incont[i, sel] = 2
             cn[i, sel, 0], cn[i, sel, 1], cn[i, sel, 2] = n0, n1, n2
-            f0, f1, f2, t0, t1, t2 = _touch(i, k, sel, R - math.sqrt(best), n0, n1, n2, z, z, z,
-                                            z, z, z, new, p, m, walls, rec, h, t)
+            g0, g1, g2, vw0, vw1, vw2, ow0, ow1, ow2 = mesh_motion(
+                wp, n0, n1, n2, p.x[i, 0], p.x[i, 1], p.x[i, 2], R, cr, sr, t)
+            f0, f1, f2, t0, t1, t2 = _touch(i, k, sel, R - math.sqrt(best), g0, g1, g2, vw0, vw1,
+                                            vw2, ow0, ow1, ow2, new, p, m, walls, rec, h, t)
             F0 += f0
             F1 += f1
             F2 += f2
@@ -372,7 +436,7 @@ def wall_contacts(i, p, m, walls, rec, h, t, curved):
                 return F0, F1, F2, T0, T1, T2, True
         else:
             gap, n0, n1, n2, vw0, vw1, vw2, ow0, ow1, ow2 = wall_gap(
-                wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R, curved)
+                wt[k], wp[k], tris, x[i, 0], x[i, 1], x[i, 2], R, curved, t)
             if wt[k] == W_OUTLET:
                 if gap + R < 0.0:
                     exit_id[i] = k
@@ -398,15 +462,15 @@ def wall_contacts(i, p, m, walls, rec, h, t, curved):
 
 
 @jit
-def wall_gaps(wt, wp, tris, occupied, x, R):
+def wall_gaps(wt, wp, tris, occupied, x, R, t=0.0):
     """Gap and unit normal of wall row 0 of ``wt``/``wp`` (the per-particle :func:`wall_gap`) and
     the gap of the drivers' reach tests (:func:`gap_of`), (n, 5), for every point of ``x`` (n, 3)
     and radius ``R``: a vector entry point for the tests (mesh index against brute force,
     triangulated against analytic walls)."""
     out = np.empty((x.shape[0], 5))
     for i in range(x.shape[0]):
-        g, n0, n1, n2 = wall_gap(wt[0], wp[0], tris, x[i, 0], x[i, 1], x[i, 2], R, 1)[:4]
+        g, n0, n1, n2 = wall_gap(wt[0], wp[0], tris, x[i, 0], x[i, 1], x[i, 2], R, 1, t)[:4]
         out[i, 0], out[i, 1], out[i, 2], out[i, 3] = g, n0, n1, n2
-        known, g = quick_gap(wt, wp, 0, occupied, x[i, 0], x[i, 1], x[i, 2], R)
-        out[i, 4] = g if known else gap_of(wt, wp, 0, tris, x[i, 0], x[i, 1], x[i, 2], R, 1)
+        known, g = quick_gap(wt, wp, 0, occupied, x[i, 0], x[i, 1], x[i, 2], R, t)
+        out[i, 4] = g if known else gap_of(wt, wp, 0, tris, x[i, 0], x[i, 1], x[i, 2], R, 1, t)
     return out

@@ -259,6 +259,56 @@ def test_mesh_convex_edge_is_one_contact_like_a_thin_cylinder():
     np.testing.assert_allclose(out[1].final.omega, out[0].final.omega, rtol=0, atol=1e-2)
 
 
+def _struck(wall, x, velocity, t_end):
+    rub = C.MATERIALS["rubber-shi2025"]
+    p = Particles.create([x], diameter=2e-3, density=1400, velocity=velocity, material=rub)
+    return track(fields.Uniform(), VACUUM, p, forces=(), walls=[wall], dt=1e-4, t_end=t_end,
+                 contact_fraction=0.02, restitution_mode="effective")
+
+
+@pytest.mark.validation
+def test_moving_meshes_give_the_relative_velocity_restitution():
+    # frictionless impacts on mesh walls that move: the normal velocity relative to the wall
+    # leaves with -e times the one it came with (restitution_mode="effective": e exactly, for the
+    # clamped Hertz dashpot); measured against that, within 0.5 %
+    e = 0.5
+    cc = C.WallContact(C.MATERIALS["steel-shi2025"], e, 0.0, 0.0)
+    L = 0.02
+    plate = np.array([[[-L, -L, 0], [L, -L, 0], [L, L, 0]], [[-L, -L, 0], [L, L, 0], [-L, L, 0]]])
+    # a floor rising at V = 0.8 m/s into a particle falling at u = 0.5 m/s:
+    # v_after = V + e (u + V)
+    V, u = 0.8, 0.5
+    res = _struck(C.TriangleSurface(plate, "floor", cc, velocity=(0, 0, V)),
+                  (0.001, 0.002, 1e-3 + 2e-4), (0, 0, -u), 2e-3)
+    assert res.n_impacts[0] == 1
+    assert res.final.v[0, 2] == pytest.approx(V + e * (u + V), rel=5e-3)
+    # a paddle (the plate x in [5, 45] mm, y = 0, turned on end) rotating about z at 30 rad/s
+    # strikes a particle at rest at r = 30 mm: v_after = (1 + e) Omega r, along the paddle's
+    # normal at the impact (the paddle turns 1 mrad while in contact)
+    paddle = np.array([[[0.005, 0, -L], [0.045, 0, -L], [0.045, 0, L]],
+                       [[0.005, 0, -L], [0.045, 0, L], [0.005, 0, L]]])
+    om, r = 30.0, 0.03
+    res = _struck(C.TriangleSurface(paddle, "paddle", cc, omega=om), (r, 1e-3 + 1e-4, 0.0),
+                  (0, 0, 0), 4e-3)
+    assert res.n_impacts[0] == 1
+    speed = np.linalg.norm(res.final.v[0])
+    assert speed == pytest.approx((1 + e) * om * r, rel=5e-3)
+    # impact at angle ~ (0.1 mm gap) / r: the rebound is along the paddle's normal there
+    th = res.impacts[0][0, 0] * om
+    n = np.array([-np.sin(th), np.cos(th), 0.0])
+    assert res.final.v[0] @ n / speed == pytest.approx(1.0, abs=1e-4)
+    # the impact log and tallies see the speed relative to the wall (Omega r at the contact)
+    assert res.impacts[0][0, 2] == pytest.approx(om * r, rel=2e-2)
+    # an oscillating floor z = A sin(2 pi f t) meets a particle resting just above it at its
+    # fastest upward speed (t = 0): v_after = (1 + e) A 2 pi f
+    A, f = 1e-4, 500.0
+    res = _struck(C.TriangleSurface(plate, "shaker", cc, amplitude=(0, 0, A), frequency=f),
+                  (0.0, 0.0, 1e-3 + 1e-9), (0, 0, 0), 2e-4)
+    vw = A * 2 * np.pi * f
+    assert res.n_impacts[0] == 1
+    assert res.final.v[0, 2] == pytest.approx((1 + e) * vw, rel=2e-2)
+
+
 @pytest.mark.validation
 def test_cylinder_inside_and_rotating():
     # normal impact on the inside of a large pipe ~ plane; on a rotating hub the wall speed enters

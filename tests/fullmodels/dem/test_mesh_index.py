@@ -9,7 +9,7 @@ from fullmodels.dem.kernels.state import Meshes
 from fullmodels.dem.kernels.wall_contact import wall_gaps
 
 
-def _gaps(wall, X, R, dmax=None):
+def _gaps(wall, X, R, dmax=None, t=0.0):
     """Gap and normal of every point of X against ``wall`` through the kernels' wall_gap."""
     if isinstance(wall, C.TriangleSurface):
         row, start, items = wall.index(0, 0, 0, 2 * R if dmax is None else dmax)
@@ -17,10 +17,10 @@ def _gaps(wall, X, R, dmax=None):
         occupied = mesh_index.occupied_bitmap(start)
     else:
         row, tris, occupied = wall.params(), None, np.zeros(1, np.uint8)
-    wp = np.zeros((1, 20))
+    wp = np.zeros((1, 36))
     wp[0, :len(row)] = row
     return wall_gaps(np.array([wall.wtype]), wp, tris, occupied, np.ascontiguousarray(X, float),
-                     R), row
+                     R, t), row
 
 
 def _brute_distance(T, X):
@@ -112,3 +112,33 @@ def test_triangulated_cylinder_gives_the_analytic_cylinder_contact():
     assert np.all(diff <= 1e-12) and np.all(diff >= -sag - 1e-12)
     cosang = np.sum(mesh_out[touching, 1:4] * cyl_out[touching, 1:4], axis=1)
     assert np.all(cosang >= np.cos(np.pi / nth) - 1e-12)
+
+
+def _moved(T, s, t):
+    """The triangles of moving surface s at time t (rigid motion of its docstring)."""
+    a = np.asarray(s.axis_point, float)
+    e = np.asarray(s.axis, float) / np.linalg.norm(s.axis)
+    th = s.omega * t
+    K = np.array([[0, -e[2], e[1]], [e[2], 0, -e[0]], [-e[1], e[0], 0]])
+    Rot = np.eye(3) + np.sin(th) * K + (1 - np.cos(th)) * K @ K
+    d = np.asarray(s.velocity) * t + np.asarray(s.amplitude) * np.sin(2 * np.pi * s.frequency * t)
+    return (T - a) @ Rot.T + a + d
+
+
+def test_moving_mesh_gaps_equal_the_moved_triangles_gaps():
+    # a tube rotating about a tilted axis while translating and oscillating: at time t its gaps
+    # and normals are those of its triangles moved to t (a static mesh), through the mesh's own
+    # frame and index
+    T = meshes.tube(0.01, 0.0, 0.02, 24, 8)
+    s = C.TriangleSurface(T, omega=7.0, axis=(0.3, 0.2, 1.0), axis_point=(0.002, -0.001, 0.0),
+                          velocity=(0.05, -0.02, 0.01), amplitude=(0.0, 0.003, 0.001),
+                          frequency=11.0)
+    assert s.moving and not C.TriangleSurface(T).moving
+    t = 0.137
+    X = np.random.default_rng(4).uniform(-0.015, 0.03, (8000, 3))
+    R = 2e-4
+    got, _ = _gaps(s, X, R, dmax=2e-3, t=t)
+    ref, row = _gaps(C.TriangleSurface(_moved(T, s, t)), X, R, dmax=2e-3)
+    near = ref[:, 0] + R < row[8]
+    assert near.sum() > 300
+    np.testing.assert_allclose(got[near, :4], ref[near, :4], atol=1e-12)

@@ -95,3 +95,46 @@ def test_errors(tmp_path, body, needle):
     p.write_text(body)
     with pytest.raises(ValueError, match=needle):
         load_scenario(p)
+
+
+def test_stl_wall_keys_reach_the_mesh(tmp_path):
+    # an STL wall's index, contact and motion keys (no run: parsing only)
+    T = np.array([[[-1, -1, 0], [1, -1, 0], [1, 1, 0]]], float) * 0.01
+    C.write_stl_binary(tmp_path / "blade.stl", T)
+    text = """
+        [run]
+        dt = 1e-4
+        t_end = 1e-3
+        [fluid]
+        preset = "vacuum"
+        [[particles]]
+        positions = [[0.0, 0.0, 0.01]]
+        diameter = 1e-3
+        density = 2500
+        [[walls]]
+        type = "stl"
+        file = "blade.stl"
+        name = "rotor"
+        cell_size = 2e-3
+        max_contacts = 4
+        merge_angle = 30
+        omega = 150.0
+        axis = [0, 0, 1]
+        point = [0.0, 0.001, 0.0]
+        velocity = [0.0, 0.0, 0.1]
+        amplitude = [0.001, 0.0, 0.0]
+        frequency = 50
+    """
+    (tmp_path / "s.toml").write_text(textwrap.dedent(text))
+    w = load_scenario(tmp_path / "s.toml").walls[0]
+    assert (w.name, w.cell_size, w.max_contacts, w.merge_angle) == ("rotor", 2e-3, 4, 30.0)
+    assert (w.omega, w.axis_point, w.velocity, w.amplitude, w.frequency) == (
+        150.0, (0.0, 0.001, 0.0), (0.0, 0.0, 0.1), (0.001, 0.0, 0.0), 50.0)
+    assert w.moving
+    for bad, match in (("max_contacts = 2.5", "integer"), ("frequency = -1", "frequency"),
+                       ("max_contacts = 100", "max_contacts")):
+        (tmp_path / "b.toml").write_text(textwrap.dedent(text).replace(
+            bad.split(" = ")[0] + " = " + {"max_contacts": "4", "frequency": "50"}[
+                bad.split(" = ")[0]], bad))
+        with pytest.raises(ValueError, match=match):
+            load_scenario(tmp_path / "b.toml")
