@@ -23,6 +23,11 @@ The numba rate is end to end (``tracking.track``: set-up and trajectory arrays i
 100 ns per particle, so with 50 walls steps at 1e4 or 100 steps at 1e6 it is a visible part).
 All three cases run the vectorised driver (``kernels.vectorised.free_kernel``; ``TrackResult.info["driver"]``
 is ``"vectorised"``).
+
+Other cases: ``--case settling-bed`` (4096 spheres with particle contacts, against LAMMPS with
+``--reference lammps``; :func:`settling_bed`) and ``--case mesh-walls`` (1e4 particles in a
+12288-triangle pipe against no walls, an analytic cylinder and the brute-force lookup;
+:func:`mesh_walls`).
 """
 import argparse
 import math
