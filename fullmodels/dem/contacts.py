@@ -345,14 +345,14 @@ class TriangleSurface:
     def from_stl(cls, path, scale=1.0, **kw):
         return cls(read_stl(path) * scale, **kw)
 
-    def index(self, first, cell_offset, item_offset, particle_diameter):
-        """(wall row, cell starts, cell items) of this mesh in a run whose triangles before it
-        number ``first``, whose meshes before it have ``cell_offset`` cell starts and
-        ``item_offset`` items (the layout :func:`.kernels.wall_contact.wall_gap` reads)."""
+    def index(self, first, cell_offset, item_offset, byte_offset, particle_diameter):
+        """(wall row, cell starts, cell items, bitmap of non-empty cells) of this mesh in a run
+        whose triangles before it number ``first`` and whose meshes before it have
+        ``cell_offset`` cell starts, ``item_offset`` items and ``byte_offset`` bitmap bytes (the
+        layout :func:`.kernels.wall_contact.wall_gap` and ``quick_gap`` read)."""
         from . import mesh_index
         T = self.triangles
-        h = (self.cell_size if self.cell_size is not None
-             else mesh_index.default_cell_size(T, particle_diameter))
+        h = self._cell(particle_diameter)
         if h not in self._indexes:
             self._indexes[h] = mesh_index.build(T, h)
             self._indexes[h, "occupied"] = mesh_index.occupied_bitmap(self._indexes[h][2])
@@ -362,17 +362,16 @@ class TriangleSurface:
         lo, hi = self._indexes["box"]
         row = np.array([first, len(T), *lo, *hi, hb, *origin, *dims, cell_offset,
                         self.max_contacts, np.cos(np.radians(self.merge_angle)),
-                        *self.motion()], float)
+                        *self.motion(), byte_offset], float)
         # offsets of a later mesh in the run; the first one's arrays are used as they are
         return (row, start + item_offset if item_offset else start,
-                items + first if first else items)
+                items + first if first else items, self._indexes[h, "occupied"])
 
-    def occupied(self, particle_diameter):
-        """The bitmap of non-empty cells of the index :meth:`index` uses for this diameter."""
+    def _cell(self, particle_diameter):
+        """The cell size asked of the index: ``cell_size``, else the default for the particles."""
         from . import mesh_index
-        h = (self.cell_size if self.cell_size is not None
-             else mesh_index.default_cell_size(self.triangles, particle_diameter))
-        return self._indexes[h, "occupied"]
+        return (self.cell_size if self.cell_size is not None
+                else mesh_index.default_cell_size(self.triangles, particle_diameter))
 
     def bounding_spheres(self):
         """(nt, 4) centroid and radius per triangle (:func:`.mesh_index.bounding_spheres`),

@@ -44,10 +44,10 @@ def bounding_spheres(triangles):
     return np.ascontiguousarray(np.column_stack([c, r]))
 
 
-def build(triangles, h, first=0):
+def build(triangles, h):
     """Grid of cell size ``h`` over ``triangles`` (nt, 3, 3) -> (origin (3,), dims (3,) int,
     cell_start (ncell + 1,) int64, cell_items (m,) int64, h): the triangles of cell c are
-    ``cell_items[cell_start[c]:cell_start[c + 1]]`` (their indices plus ``first``, ascending),
+    ``cell_items[cell_start[c]:cell_start[c + 1]]`` (their indices, ascending),
     cell c = (ix * ny + iy) * nz + iz. ``h`` (returned) is grown until the grid has at most
     ``MAX_CELLS`` (and ``CELLS_PER_TRIANGLE`` per triangle) cells and ``MAX_ITEMS`` entries. Filled by a counting sort in numba
     (:mod:`.kernels.mesh_cells`)."""
@@ -65,7 +65,7 @@ def build(triangles, h, first=0):
             if total <= MAX_ITEMS:
                 break
         h *= 1.25
-    start, items = mesh_cells.fill_cells(first_cell, last_cell, dims, total, int(first))
+    start, items = mesh_cells.fill_cells(first_cell, last_cell, dims, total)
     return lo, dims, start, items, h
 
 

@@ -22,7 +22,6 @@ from . import contacts as _c
 from . import drag as _drag
 from . import fields as _fields
 from . import forces as _forces
-from . import mesh_index as _mesh_index
 from . import statistics as _stats
 from . import tally_layout as _tallies
 
@@ -262,21 +261,23 @@ class TrackResult:
 
 def _wall_arrays(walls, particles, restitution_mode):
     wt, wp, wm, tris, names = [], [], [], [], []
-    starts, items, spheres = [], [], []
-    ntri = ncell = nitem = 0
+    starts, items, spheres, bitmaps = [], [], [], []
+    ntri = ncell = nitem = nbyte = 0
     dmax = float(np.max(particles.d)) if len(particles.d) else 0.0
     for wall in walls:
         names.append(wall.name)
         wt.append(wall.wtype)
         if wall.wtype == 2:
-            prm, start, item = wall.index(ntri, ncell, nitem, dmax)
+            prm, start, item, bitmap = wall.index(ntri, ncell, nitem, nbyte, dmax)
             tris.append(wall.triangles)
             spheres.append(wall.bounding_spheres())
             starts.append(start)
             items.append(item)
+            bitmaps.append(bitmap)
             ntri += len(wall.triangles)
             ncell += len(start)
             nitem += len(item)
+            nbyte += len(bitmap)
         else:
             prm = wall.params()
         row = np.zeros(36)
@@ -308,11 +309,7 @@ def _wall_arrays(walls, particles, restitution_mode):
 
     triangles = np.ascontiguousarray(joined(tris))
     meshes = (triangles, joined(starts), joined(items), joined(spheres))
-    mesh_walls = [w for w in walls if w.wtype == 2]
-    # the bitmap of non-empty cells: the surface's own for one mesh, else of the joined starts
-    occupied = (mesh_walls[0].occupied(dmax) if len(mesh_walls) == 1
-                else _mesh_index.occupied_bitmap(meshes[1]))
-    return wt, wp, wm, meshes, names, slot0, occupied
+    return wt, wp, wm, meshes, names, slot0, joined(bitmaps)
 
 
 def contact_time_step(particles, fraction):

@@ -29,9 +29,9 @@ def cell_ranges(tmin, tmax, lo, h, dims):
 
 
 @jit
-def fill_cells(first, last, dims, total, offset):
+def fill_cells(first, last, dims, total):
     """Cell starts (ncell + 1,) and items (total,) of the grid: cell c lists, in ascending order,
-    the triangles (index + ``offset``) whose range covers it."""
+    the triangles whose range covers it."""
     ncell = dims[0] * dims[1] * dims[2]
     start = np.zeros(ncell + 1, np.int64)
     nt = first.shape[0]
@@ -51,6 +51,6 @@ def fill_cells(first, last, dims, total, offset):
                 base = (ix * dims[1] + iy) * dims[2]
                 for iz in range(first[t, 2], last[t, 2] + 1):
                     c = base + iz
-                    items[fill[c]] = t + offset
+                    items[fill[c]] = t
                     fill[c] += 1
     return start, items

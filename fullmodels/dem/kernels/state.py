@@ -58,8 +58,9 @@ class Walls(NamedTuple):
     without a mesh: the mesh code is then not compiled), ``clamp`` (the normal contact force
     clamped at zero), the contact slots of wall k ``slot0[k]:slot0[k + 1]`` (one per plane or
     cylinder, ``max_contacts`` per mesh) in the springs and flags of :class:`Records`, and a bitmap
-    ``occupied`` (uint8) of the meshes' non-empty cells (bit ``g & 7`` of byte ``g >> 3`` for cell
-    ``g = o + c``, as in :class:`Meshes`; one zero byte without a mesh): small enough to stay in
+    ``occupied`` (uint8) of the meshes' non-empty cells (each mesh's own bitmap, from byte
+    ``wp[34]`` on: bit ``c & 7`` of byte ``c >> 3`` for its cell c; one zero byte without a mesh):
+    small enough to stay in
     cache where the cell starts of a large grid are not, and outside ``tris`` so that the reach
     tests read it inline (a call that passes the :class:`Meshes` tuple costs ~0.1 us)."""
 

@@ -188,7 +188,8 @@ def mesh_cell(wp, x0, x1, x2):
     the mesh's bounding box; h; the box distance). Row ``wp`` (contacts.TriangleSurface.index):
     wp[0], wp[1] first triangle and count, wp[2:8] bounding box, wp[8] h, wp[9:12] grid origin,
     wp[12:15] grid dims, wp[15] offset of its cells in ``Meshes.start``, wp[16] max contacts,
-    wp[17] cosine of the merge angle. The cell lists every triangle within h of the point
+    wp[17] cosine of the merge angle, wp[18:34] motion (:func:`mesh_frame`), wp[34] first byte of
+    its bitmap in ``Walls.occupied``. The cell lists every triangle within h of the point
     (mesh_index), so a triangle not in it is farther than h."""
     bx = max(wp[2] - x0, 0.0, x0 - wp[5])
     by = max(wp[3] - x1, 0.0, x1 - wp[6])
@@ -230,32 +231,17 @@ def quick_gap(wt, wp, k, occupied, x0, x1, x2, R, t):
     if kind == W_PLANE or kind == W_OUTLET:
         return True, plane_gap(wp, k, x0, x1, x2, R)
     if kind == W_MESH:
-        if wp[k, 18] == 0.0:
-            return mesh_gap_bound(wp, k, occupied, x0, x1, x2, R)
-        # a moving mesh: in its own frame, where its box and grid are
-        y0, y1, y2 = mesh_frame(wp[k], x0, x1, x2, t)[:3]
-        return mesh_gap_bound(wp, k, occupied, y0, y1, y2, R)
-    return False, 0.0
-
-
-@jit_inline
-def mesh_gap_bound(wp, k, occupied, x0, x1, x2, R):
-    """(True, a lower bound of the gap) when the point is farther than the cell size h from mesh
-    k's box or its cell lists no triangle (most particles, from the mesh's row and the bitmap
-    alone), else (False, 0): the exact gap needs the cell's triangles."""
-    bx = max(wp[k, 2] - x0, 0.0, x0 - wp[k, 5])
-    by = max(wp[k, 3] - x1, 0.0, x1 - wp[k, 6])
-    bz = max(wp[k, 4] - x2, 0.0, x2 - wp[k, 7])
-    h = wp[k, 8]
-    box = math.sqrt(bx * bx + by * by + bz * bz)
-    if box > h:
-        return True, box - R
-    ix = min(max(int((x0 - wp[k, 9]) / h), 0), int(wp[k, 12]) - 1)
-    iy = min(max(int((x1 - wp[k, 10]) / h), 0), int(wp[k, 13]) - 1)
-    iz = min(max(int((x2 - wp[k, 11]) / h), 0), int(wp[k, 14]) - 1)
-    c = int(wp[k, 15]) + (ix * int(wp[k, 13]) + iy) * int(wp[k, 14]) + iz
-    if (occupied[c >> 3] >> (c & 7)) & 1 == 0:
-        return True, h - R
+        # far from the mesh's box, or in a cell that lists no triangle (from the mesh's row and
+        # the bitmap alone, in the mesh's own frame): a lower bound; else the triangles decide
+        row = wp[k]
+        y0, y1, y2 = mesh_frame(row, x0, x1, x2, t)[:3]
+        c, h, box = mesh_cell(row, y0, y1, y2)
+        if c < 0:
+            return True, box - R
+        # the mesh's own bitmap starts at byte wp[34] of the run's; its cells at wp[15]
+        local = c - int(row[15])
+        if (occupied[int(row[34]) + (local >> 3)] >> (local & 7)) & 1 == 0:
+            return True, h - R
     return False, 0.0
 
 

@@ -12,9 +12,8 @@ from fullmodels.dem.kernels.wall_contact import wall_gaps
 def _gaps(wall, X, R, dmax=None, t=0.0):
     """Gap and normal of every point of X against ``wall`` through the kernels' wall_gap."""
     if isinstance(wall, C.TriangleSurface):
-        row, start, items = wall.index(0, 0, 0, 2 * R if dmax is None else dmax)
+        row, start, items, occupied = wall.index(0, 0, 0, 0, 2 * R if dmax is None else dmax)
         tris = Meshes(wall.triangles, start, items, mesh_index.bounding_spheres(wall.triangles))
-        occupied = mesh_index.occupied_bitmap(start)
     else:
         row, tris, occupied = wall.params(), None, np.zeros(1, np.uint8)
     wp = np.zeros((1, 36))
@@ -142,3 +141,26 @@ def test_moving_mesh_gaps_equal_the_moved_triangles_gaps():
     near = ref[:, 0] + R < row[8]
     assert near.sum() > 300
     np.testing.assert_allclose(got[near, :4], ref[near, :4], atol=1e-12)
+
+
+def test_two_meshes_share_the_run_arrays_at_their_offsets():
+    # the layout the kernels read for a second mesh: its triangles, cell starts, items and bitmap
+    # follow the first mesh's, at the offsets its row names
+    from fullmodels.dem import tracking
+    a = C.TriangleSurface(meshes.tube(0.01, 0.0, 0.02, 24, 8), "a")
+    b = C.TriangleSurface(meshes.tube(0.005, 0.03, 0.04, 12, 3), "b")
+    p = tracking.Particles.create(np.zeros((1, 3)), 1e-3, 1000.0)
+    wt, wp, wm, (T, start, items, _), names, slot0, occupied = tracking._wall_arrays(
+        [a, C.Plane((0, 0, 0), (0, 0, 1)), b], p, "input")
+    assert list(slot0) == [0, 3, 4, 7]
+    oa = a.index(0, 0, 0, 0, 1e-3)[3]
+    for k, (s, offset_tri) in ((0, (a, 0)), (2, (b, len(a.triangles)))):
+        _, st, it, bm = s.index(offset_tri, int(wp[k, 15]), 0, int(wp[k, 34]), 1e-3)
+        c0, b0 = int(wp[k, 15]), int(wp[k, 34])
+        np.testing.assert_array_equal(occupied[b0:b0 + len(bm)], bm)
+        np.testing.assert_array_equal(np.diff(start[c0:c0 + len(st)]), np.diff(st))
+        np.testing.assert_array_equal(T[int(wp[k, 0]):int(wp[k, 0]) + int(wp[k, 1])],
+                                      s.triangles)
+        first = start[c0:c0 + len(st)]
+        np.testing.assert_array_equal(items[first[0]:first[-1]], it)   # indices into T
+    assert len(occupied) == len(oa) + len(b.index(0, 0, 0, 0, 1e-3)[3])
