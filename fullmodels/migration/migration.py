@@ -45,7 +45,8 @@ MODEL_VERSION = "migration-1.0.1"  # 1.0.1: the duct series summed to 1e-12 (doc
 WALLS = "none (free-space disturbance; walls only through the undisturbed duct profile)"  # walls="none"
 
 RESOLUTIONS = {"coarse": 4, "medium": 5, "fine": 6, "xfine": 7}   # point shells of the ball mesh
-DEFAULTS = dict(resolution="coarse", t_transient=None, t_window=1.0, dt=0.02, walls="coarse")
+DEFAULTS = dict(resolution="coarse", t_transient=None, t_window=1.0, dt=0.02, walls="coarse",
+                interior_viscosity_ratio=1.0)
 
 
 # The largest capillary number the model handles (measured at beta = 0.3, (y, z) = (0.2, 0.1),
@@ -139,21 +140,31 @@ def _one_run(particle, sign, y, z, t_transient, t_window, dt, x_start=None):
                 mean_position=c.mean(axis=0), run=run)
 
 
+def check_viscosity_ratio(value):
+    """The interior viscosity ratio λ as a float, ``ValueError`` naming the accepted range."""
+    return PARAMETERS["interior_viscosity_ratio"].check(value)
+
+
 def quasi_steady_velocity(beta, ca, y, z, resolution=None, t_transient=None, t_window=None, dt=None,
                           both_signs=True, bulk_ratio=20.0, blob_factor=0.25, x_start=None,
-                          return_runs=False, walls=None):
-    """Quasi-steady migration velocity at (y, z) (units: ū; lengths H). See module docstring."""
+                          return_runs=False, walls=None, interior_viscosity_ratio=None):
+    """Quasi-steady migration velocity at (y, z) (units: ū; lengths H). See module docstring.
+    ``interior_viscosity_ratio`` λ: the particle's interior viscosity over the fluid's (default 1;
+    0 = purely elastic, Villone 2019; ``particle.ElasticParticle``)."""
     beta, ca = check_inputs(beta, ca, y, z)
     o = dict(DEFAULTS)
     o.update({k: v for k, v in dict(resolution=resolution, t_transient=t_transient,
-                                    t_window=t_window, dt=dt, walls=walls).items() if v is not None})
+                                    t_window=t_window, dt=dt, walls=walls,
+                                    interior_viscosity_ratio=interior_viscosity_ratio).items()
+              if v is not None})
+    lam = check_viscosity_ratio(o["interior_viscosity_ratio"])
     if o["t_transient"] is None:
         o["t_transient"] = default_transient(ca)
     walls = o["walls"]
     n_shells = _resolution(o["resolution"])
     t0 = time.perf_counter()
     particle = ElasticParticle(beta / 2.0, ca, n_shells=n_shells, bulk_ratio=bulk_ratio,
-                               blob_factor=blob_factor)
+                               blob_factor=blob_factor, interior_viscosity_ratio=lam)
     particle.wall = wall_correction(walls)
     signs = (1.0, -1.0) if both_signs else (1.0,)
     runs = [_one_run(particle, s, y, z, o["t_transient"], o["t_window"], o["dt"], x_start)
@@ -181,8 +192,8 @@ def quasi_steady_velocity(beta, ca, y, z, resolution=None, t_transient=None, t_w
         evaluations=int(sum(r["run"].evaluations for r in runs)),
         walls=WALLS if particle.wall is None else f"FEM wall correction ({walls}: box "
               f"{particle.wall.length:g} x 1 x 1, cells {particle.wall.mesh.cells})",
-        particle="Kelvin-Voigt neo-Hookean solid, interior viscosity = fluid viscosity, K/G = "
-                 f"{bulk_ratio:g}",
+        interior_viscosity_ratio=lam,
+        particle=particle_description(lam, bulk_ratio),
     )
     out["wall_time_s"] = time.perf_counter() - t0
     if return_runs:
@@ -190,19 +201,36 @@ def quasi_steady_velocity(beta, ca, y, z, resolution=None, t_transient=None, t_w
     return out
 
 
+def particle_description(lam, bulk_ratio=20.0):
+    """The particle a run simulated, in words (its ``particle`` output)."""
+    if lam == 1.0:
+        kind = "Kelvin-Voigt neo-Hookean solid, interior viscosity = fluid viscosity"
+    elif lam == 0.0:
+        kind = ("purely elastic neo-Hookean solid (interior viscosity ratio 0, affine part of the "
+                "interior strain rate; higher modes keep the fluid viscosity)")
+    else:
+        kind = (f"Kelvin-Voigt neo-Hookean solid, interior viscosity ratio {lam:g} (affine part of "
+                "the interior strain rate; higher modes keep the fluid viscosity)")
+    return f"{kind}, K/G = {bulk_ratio:g}"
+
+
 def run_point(params):
     """Pure entry point for calibration campaigns.
 
-    params: {beta, ca, y, z, resolution?, t_transient?, t_window?, dt?}; returns a JSON-able dict
-    with v_y, v_z, v_error, deformation, wall_time_s (and the diagnostics of
-    :func:`quasi_steady_velocity`)."""
+    params: {beta, ca, y, z, resolution?, t_transient?, t_window?, dt?, walls?,
+    interior_viscosity_ratio?}; returns a JSON-able dict with v_y, v_z, v_error, deformation,
+    interior_viscosity_ratio, wall_time_s (and the diagnostics of :func:`quasi_steady_velocity`).
+    A plan point without ``interior_viscosity_ratio`` runs the default (1), so the keys of the
+    records computed before the parameter existed stay those of the same runs; a campaign at
+    another λ carries it in its points (and so in its keys)."""
     p = dict(params)
     missing = [k for k in ("beta", "ca", "y", "z") if k not in p]
     if missing:
         raise ValueError(f"run_point params lack {missing}; required keys are beta, ca, y, z")
     return quasi_steady_velocity(p["beta"], p["ca"], p["y"], p["z"], resolution=p.get("resolution"),
                                  t_transient=p.get("t_transient"), t_window=p.get("t_window"),
-                                 dt=p.get("dt"), walls=p.get("walls"))
+                                 dt=p.get("dt"), walls=p.get("walls"),
+                                 interior_viscosity_ratio=p.get("interior_viscosity_ratio"))
 
 
 run_point.model_version = MODEL_VERSION
@@ -213,6 +241,8 @@ OUTPUTS = {
     "v_error": ("u_mean", "error estimate of (v_y, v_z): odd part, fit and unsteady parts"),
     "u_axial": ("u_mean", "axial velocity of the particle"),
     "deformation": ("1", "Taylor deformation (L - B)/(L + B) over the window"),
+    "interior_viscosity_ratio": ("1", "interior viscosity of the particle over the fluid's "
+                                 "(0: purely elastic, 1: Kelvin-Voigt with the fluid's viscosity)"),
     "wall_time_s": ("s", "wall time of the point"),
 }
 # the declaration campaigns run (fullmodels.model_spec)
@@ -298,7 +328,8 @@ DIAGONAL_FRACTIONS = (0.9, 0.75, 0.6, 0.45, 0.3, 0.18, 0.08)
 
 
 def focusing_length(beta, ca, start=START_FRACTION, end=STOP_FRACTION, fractions=None, resolution=None,
-                    walls=None, t_transient=None, t_window=None, dt=None, on_point=None):
+                    walls=None, t_transient=None, t_window=None, dt=None, on_point=None,
+                    interior_viscosity_ratio=None):
     """Quasi-steady diagonal trajectory and focusing length L_focus (Villone (2019), eq. 15 definition).
 
     By the square's symmetry a particle starting on the diagonal stays on it, so its quasi-steady
@@ -329,7 +360,8 @@ def focusing_length(beta, ca, start=START_FRACTION, end=STOP_FRACTION, fractions
         if on_point is not None:
             on_point(i, len(fr), f)
         r = quasi_steady_velocity(beta, ca, f * d, f * d, resolution=resolution, walls=walls,
-                                  t_transient=t_transient, t_window=t_window, dt=dt)
+                                  t_transient=t_transient, t_window=t_window, dt=dt,
+                                  interior_viscosity_ratio=interior_viscosity_ratio)
         pts.append(r)
     if on_point is not None:
         on_point(len(fr), len(fr), None)
@@ -338,7 +370,8 @@ def focusing_length(beta, ca, start=START_FRACTION, end=STOP_FRACTION, fractions
     u = np.array([p["u_axial"] for p in pts])
     out = dict(beta=beta, ca=ca, fractions=fr, r=rr.tolist(), v_r=vr.tolist(), u_axial=u.tolist(),
                v_error=[p["v_error"] for p in pts], deformation=[p["deformation"] for p in pts],
-               walls=pts[0]["walls"], resolution=pts[0]["resolution"], points=pts)
+               walls=pts[0]["walls"], resolution=pts[0]["resolution"],
+               interior_viscosity_ratio=pts[0]["interior_viscosity_ratio"], points=pts)
     if np.any(vr >= 0):
         out.update(L_focus_over_H=None, L_focus_error=None, L_focus_law=float(focusing_length_law(beta, ca)),
                    t=[], x=[], y=[], z=[],

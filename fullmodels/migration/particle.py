@@ -7,10 +7,34 @@ Model (what the particle *is*): the nodes of a tetrahedral mesh of the ball move
 with E the compressible neo-Hookean energy of the linear tetrahedra (kernels.neo_hookean_forces)
 and S_σ the Gaussian-regularised Stokeslet (kernels.stokeslet_coefficients). The fluid velocity
 field is continuous across the particle surface and the interior is filled with fluid of the
-suspending viscosity µ: the model represents a *Kelvin–Voigt* neo-Hookean solid whose interior
-viscosity equals µ (viscosity ratio 1), not the purely elastic solid of Villone (2019). Lengths are in
-units of the channel side H, velocities in ū, times in H/ū, stresses in µū/H, so the shear
-modulus is G = 1/Ca_e (Villone 2019).
+suspending viscosity µ: with ``interior_viscosity_ratio`` λ = 1 the model represents a
+*Kelvin–Voigt* neo-Hookean solid whose interior viscosity equals µ. Lengths are in units of the
+channel side H, velocities in ū, times in H/ū, stresses in µū/H, so the shear modulus is
+G = 1/Ca_e (Villone 2019).
+
+Interior viscosity ratio λ (λ = 0: the purely elastic solid of Villone 2019). A Kelvin–Voigt
+interior of viscosity λµ carries the extra stress τ = −2(1 − λ)µ E(u) relative to the fluid the
+Stokeslets put inside the particle; its force density on the fluid is ∇·(τ χ). We keep the
+*homogeneous* (affine) part of it: τ = −2(1 − λ)µ ⟨E⟩, with ⟨E⟩ the particle's volume-averaged
+deviatoric strain rate, (1/V)∮ sym(u ⊗ n) dS (exact on the piecewise-linear surface). A uniform
+stress inside is a surface traction, −τ·n, whose nodal forces are those of the surface triangles.
+Why the affine part: in the small-deformation theory an ellipsoidal (Kelvin–Voigt) particle in a
+linear flow deforms homogeneously, so the interior viscous stress is uniform, 2λµ⟨E⟩ (Roscoe 1967;
+Goddard & Miller 1967), and that theory is what the verification checks (``migration-taylor``:
+Taylor deformation and orientation for λ = 0 and 1). Why not the pointwise correction
+−2(1 − λ)µ E(u) on each tetrahedron: with regularised Stokeslets of width 0.25 × the node spacing
+the mobility of the mesh-scale modes exceeds the inverse of the tetrahedra's viscous stiffness,
+so the operator "Stokeslet sum ∘ viscous nodal forces" has eigenvalues up to 4.6 (305 nodes;
+188 of 915 above 1, docs/migration.md): any λ below 0.78 would give those modes a negative
+viscosity. The affine operator has its five eigenvalues at 0.382 (0.4 for a continuous sphere:
+⟨E⟩ = E∞ + (2/5)(1 − λ)⟨E⟩ gives the viscous-drop rate 5E∞/(2λ + 3), Taylor 1932). Limit: the
+non-affine part of the interior strain rate (the higher shape modes, e.g. the parachute-like
+deformation in the curved duct flow) still carries the viscosity µ.
+The self-consistent ⟨E⟩ solves (I − (1 − λ)L)⟨E⟩ = ⟨E⟩₀, ⟨E⟩₀ the strain rate of the velocity
+without the correction and L the 5 × 5 response of ⟨E⟩ to the correction's tractions
+(free-space Stokeslets; five Stokeslet sums), refreshed with the wall correction (every
+``wall_every`` steps, lagged like it); λ = 1 skips all of this (the velocity is the one of the
+model before the parameter existed, bit for bit).
 
 Time integration: the elastic forces make the system stiff (rates ∝ 1/(Ca·h)). We use the
 second-order Runge–Kutta–Chebyshev method (Verwer, Hundsdorfer & Sommeijer 1990; Sommeijer,
@@ -57,11 +81,13 @@ class ElasticParticle:
 
     ``bulk_ratio`` = K/G (default 20, Poisson ratio 0.475); ``blob_factor`` = σ / h with
     h = radius·(4π/3/N)^{1/3} the node spacing (default 0.25, as docs/migration.md states: chosen
-    in a feasibility study of the method made before this code, not repeated here).
+    in a feasibility study of the method made before this code, not repeated here);
+    ``interior_viscosity_ratio`` λ ≥ 0: the interior viscosity over the fluid's (1: the fluid's,
+    0: purely elastic; module docstring).
     """
 
     def __init__(self, radius, ca, n_shells=6, bulk_ratio=20.0, blob_factor=0.25, mu=1.0,
-                 mesh=None):
+                 mesh=None, interior_viscosity_ratio=1.0):
         if not radius > 0:
             raise ValueError(f"particle radius must be > 0, got {radius!r}")
         if not ca > 0:
@@ -82,6 +108,13 @@ class ElasticParticle:
         self.spacing = self.radius * self.mesh.spacing()
         self.sigma = float(blob_factor) * self.spacing
         self.wall = None  # optional object with .velocity(x, f, centroid) -> (N, 3)
+        lam = float(interior_viscosity_ratio)
+        if not (lam >= 0.0 and math.isfinite(lam)):
+            raise ValueError(f"interior viscosity ratio must be finite and >= 0, got "
+                             f"{interior_viscosity_ratio!r}")
+        self.interior_viscosity_ratio = lam
+        self.faces = _boundary_faces(self.tets, self.x_ref)
+        self._response = None   # the 5 x 5 operator L of the affine correction (lagged)
 
     # --- physics --------------------------------------------------------------------------
     def forces(self, x):
@@ -101,7 +134,71 @@ class ElasticParticle:
         return u
 
     def rhs(self, x, flow):
-        return flow.velocity(x) + self.disturbance(x, self.forces(x))
+        f = self.forces(x)
+        u = flow.velocity(x) + self.disturbance(x, f)
+        if self.interior_viscosity_ratio == 1.0:
+            return u
+        fc = self.viscosity_correction_forces(x, u)
+        kernels.stokeslet_sum(x, fc, self.sigma, self.mu, u)
+        return u
+
+    def total_forces(self, x, flow):
+        """Node forces on the fluid: elastic, plus the interior-viscosity correction if λ ≠ 1
+        (what the lagged wall correction is computed from)."""
+        f = self.forces(x)
+        if self.interior_viscosity_ratio == 1.0:
+            return f
+        u = flow.velocity(x) + self.disturbance(x, f)
+        return f + self.viscosity_correction_forces(x, u)
+
+    # --- interior viscosity ratio (module docstring) ------------------------------------
+    def mean_strain_rate(self, x, u):
+        """Volume-averaged deviatoric strain rate ⟨E⟩ = (1/V)∮ sym(u ⊗ n)dS of the node
+        velocities ``u`` (linear on each surface triangle; the divergence theorem)."""
+        a, b, c = (x[self.faces[:, i]] for i in range(3))
+        area = 0.5 * np.cross(b - a, c - a)                       # outward n dA
+        vol = np.einsum("ij,ij->", (a + b + c) / 3.0, area) / 3.0
+        um = (u[self.faces[:, 0]] + u[self.faces[:, 1]] + u[self.faces[:, 2]]) / 3.0
+        grad = um.T @ area / vol
+        e = 0.5 * (grad + grad.T)
+        return e - np.trace(e) / 3.0 * np.eye(3)
+
+    def traction_forces(self, x, stress):
+        """Nodal forces on the fluid of a uniform interior stress: −stress·n dA of each surface
+        triangle, a third to each vertex (= −Σ_e V_e stress ∇N_a over the tetrahedra)."""
+        a, b, c = (x[self.faces[:, i]] for i in range(3))
+        area = 0.5 * np.cross(b - a, c - a)
+        t = -(area @ stress.T) / 3.0                               # stress symmetric
+        f = np.zeros_like(x)
+        for i in range(3):
+            np.add.at(f, self.faces[:, i], t)
+        return f
+
+    def refresh_viscosity_response(self, x):
+        """L[j, k] = <B_j, ⟨E⟩ of the free-space flow of the tractions of the correction stress
+        2µB_k> over the orthonormal basis B of deviatoric symmetric tensors (5 Stokeslet sums)."""
+        if self.interior_viscosity_ratio == 1.0:
+            return None
+        L = np.empty((5, 5))
+        for k, Bk in enumerate(_DEVIATORIC_BASIS):
+            f = self.traction_forces(x, -2.0 * self.mu * Bk)
+            u = np.zeros_like(x)
+            kernels.stokeslet_sum(x, f, self.sigma, self.mu, u)
+            e = self.mean_strain_rate(x, u)
+            L[:, k] = np.einsum("kij,ij->k", _DEVIATORIC_BASIS, e)
+        self._response = L
+        return L
+
+    def viscosity_correction_forces(self, x, u0):
+        """Forces of τ = −2(1 − λ)µ⟨E⟩ with ⟨E⟩ self-consistent: (I − (1 − λ)L)c = c₀, c₀ the
+        basis coordinates of ⟨E⟩ of ``u0`` (the velocity without the correction)."""
+        if self._response is None:
+            self.refresh_viscosity_response(x)
+        one_minus = 1.0 - self.interior_viscosity_ratio
+        c0 = np.einsum("kij,ij->k", _DEVIATORIC_BASIS, self.mean_strain_rate(x, u0))
+        c = np.linalg.solve(np.eye(5) - one_minus * self._response, c0)
+        e = np.einsum("k,kij->ij", c, _DEVIATORIC_BASIS)
+        return self.traction_forces(x, -2.0 * one_minus * self.mu * e)
 
     # --- geometry -------------------------------------------------------------------------
     def _tet_data(self, x):
@@ -157,6 +254,34 @@ class ElasticParticle:
                 break
             lam = lam_new
         return (lam, v) if return_vector else lam
+
+
+_DEVIATORIC_BASIS = np.array([
+    np.diag([1.0, -1.0, 0.0]) / math.sqrt(2.0),
+    np.diag([1.0, 1.0, -2.0]) / math.sqrt(6.0),
+    (np.eye(3)[:, [0]] @ np.eye(3)[[1]] + np.eye(3)[:, [1]] @ np.eye(3)[[0]]) / math.sqrt(2.0),
+    (np.eye(3)[:, [0]] @ np.eye(3)[[2]] + np.eye(3)[:, [2]] @ np.eye(3)[[0]]) / math.sqrt(2.0),
+    (np.eye(3)[:, [1]] @ np.eye(3)[[2]] + np.eye(3)[:, [2]] @ np.eye(3)[[1]]) / math.sqrt(2.0),
+])
+
+
+def _boundary_faces(tets, x):
+    """Surface triangles of a tetrahedral mesh (faces of one tetrahedron only), ordered so that
+    their normal (b − a) × (c − a) points away from the tetrahedron's fourth vertex (outward)."""
+    faces = {}
+    for t in tets:
+        for opp in range(4):
+            face = tuple(int(t[i]) for i in range(4) if i != opp)
+            key = tuple(sorted(face))
+            if key in faces:
+                del faces[key]
+            else:
+                faces[key] = (face, int(t[opp]))
+    out = []
+    for (a, b, c), d in faces.values():
+        n = np.cross(x[b] - x[a], x[c] - x[a])
+        out.append((a, b, c) if np.dot(n, x[d] - x[a]) < 0 else (a, c, b))
+    return np.array(out, dtype=np.int64)
 
 
 def _rkc_coefficients(s, eps=None):
@@ -266,8 +391,12 @@ def simulate(particle, flow, x0, t_end, dt, record_every=1, rho_every=10, comovi
     s = None
     vec = None
     for k in range(n_steps):
-        if particle.wall is not None and k % wall_every == 0:
-            particle.wall.update(x, particle.forces(x), particle.centroid(x), particle.sigma)
+        if k % wall_every == 0:
+            # the lagged parts: the interior-viscosity response (λ ≠ 1) and the wall correction
+            particle.refresh_viscosity_response(x)
+            if particle.wall is not None:
+                particle.wall.update(x, particle.total_forces(x, flow), particle.centroid(x),
+                                     particle.sigma)
         if k % rho_every == 0:
             # the spectral radius changes as the mesh deforms and tank-treads (x2 over a run)
             rho, vec = particle.spectral_radius(x, flow, v0=vec, return_vector=True)

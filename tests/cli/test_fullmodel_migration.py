@@ -20,6 +20,8 @@ def _run(*args):
     (["--beta", "0.3", "--ca", "0.1", "--y", "0.1"], "--z"),
     (["--beta", "0.3", "--ca", "0.1", "--trajectory", "--start", "1.2"], "--start"),
     (["--beta", "0.3", "--ca", "0.1", "--y", "0.1", "--z", "0", "--t-window", "-1"], "--t-window"),
+    (["--beta", "0.3", "--ca", "0.1", "--y", "0.1", "--z", "0", "--interior-viscosity-ratio", "-1"],
+     "--interior-viscosity-ratio"),
 ])
 def test_bad_input_exits_2(args, word):
     r = _run(*args, "--json")
@@ -31,9 +33,12 @@ def test_bad_input_exits_2(args, word):
 def test_point_json_contract(tmp_path):
     png = tmp_path / "d.png"
     r = _run("--beta", "0.2", "--ca", "0.05", "--y", "0.15", "--z", "0.05", "--walls", "none",
-             "--t-transient", "0.5", "--t-window", "0.3", "--json", "--plot", str(png))
+             "--t-transient", "0.5", "--t-window", "0.3", "--interior-viscosity-ratio", "0",
+             "--json", "--plot", str(png))
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
-    for k in ("beta", "ca", "y", "z", "v_y", "v_z", "v_error", "deformation", "wall_time_s"):
+    for k in ("beta", "ca", "y", "z", "v_y", "v_z", "v_error", "deformation", "wall_time_s",
+              "interior_viscosity_ratio"):
         assert k in out
+    assert out["interior_viscosity_ratio"] == 0.0 and "purely elastic" in out["particle"]
     assert out["v_y"] < 0 and 0 < out["deformation"] < 0.3 and png.stat().st_size > 0

@@ -9,8 +9,10 @@ DESCRIPTION = HELP + """
 
 Lengths in units of the duct side H, velocities in the mean velocity u_mean = Q/H^2, times in
 H/u_mean (Villone (2019)). beta = D_p/H, Ca = mu u_mean/(H G). The particle is a tetrahedral
-neo-Hookean ball coupled to the flow by Gaussian-regularised Stokeslets (a Kelvin-Voigt solid whose
-interior viscosity equals the fluid's). Point mode: quasi-steady migration velocity (mean of the
+neo-Hookean ball coupled to the flow by Gaussian-regularised Stokeslets: a Kelvin-Voigt solid whose
+interior viscosity is --interior-viscosity-ratio times the fluid's (default 1; 0 is the purely
+elastic solid of Villone (2019); a ratio other than 1 acts on the affine part of the interior
+strain rate, docs/migration.md). Point mode: quasi-steady migration velocity (mean of the
 +Q and -Q runs) at (y, z) after the deformation transient. Trajectory mode: quasi-steady
 trajectory from the diagonal start point to 1% of the available distance and the focusing length.
 The duct walls correct the particle's disturbance through an FEM Stokes solve (--walls; 'none'
@@ -21,6 +23,8 @@ EPILOG = """examples:
   partrom fullmodel migration --beta 0.3 --ca 0.1 --y 0.2 --z 0.1 --json
       # v_y ~ -2.4e-2 u_mean, v_z ~ -0.8e-2 u_mean (towards the axis), Taylor deformation ~0.36;
       # ~30-60 s on 2 cores (coarse particle mesh of 305 nodes, FEM wall mesh h = H/8)
+  partrom fullmodel migration --beta 0.3 --ca 0.1 --y 0.2 --z 0.1 --interior-viscosity-ratio 0
+      # the purely elastic particle of Villone (2019) (interior viscosity ratio 0)
   partrom fullmodel migration --beta 0.3 --ca 0.1 --y 0.2 --z 0.1 --walls none
       # the same without the wall correction of the disturbance (curvature-driven part only)
   partrom fullmodel migration --beta 0.3 --ca 0.1 --trajectory --start 0.9 --json
@@ -49,6 +53,9 @@ def add_args(p):
     p.add_argument("--walls", choices=("coarse", "medium", "fine", "long", "none"), default="coarse",
                    help="FEM wall-correction mesh (h = H/8, H/12, H/16; 'long': box 4H) or none "
                         "(default: coarse)")
+    p.add_argument("--interior-viscosity-ratio", default="1", metavar="L",
+                   help="interior viscosity of the particle over the fluid's, in [0, 10] "
+                        "(default 1: the fluid's; 0: purely elastic, as in Villone (2019))")
     p.add_argument("--dt", default=None, help=f"time step in H/u, in [{DT_RANGE[0]:g}, "
                    f"{DT_RANGE[1]:g}] (default 0.02)")
     p.add_argument("--t-transient", default=None,
@@ -91,8 +98,12 @@ def run(args):
     from cli.errors import UsageError
     from fullmodels.migration import migration as mig
 
-    from cli.units import parse_number
+    from cli.units import parse_number, parse_parameter
+    from problems.migration import PARAMETERS
 
+    args.interior_viscosity_ratio = parse_parameter(args.interior_viscosity_ratio,
+                                                    "--interior-viscosity-ratio",
+                                                    PARAMETERS["interior_viscosity_ratio"])
     args.beta = parse_number(args.beta, "--beta", 0.0, 1.0, lo_open=True, hi_open=True)
     args.ca = parse_number(args.ca, "--ca", 0.0, mig.CA_MAX, lo_open=True)
     for name in ("y", "z"):
@@ -133,7 +144,8 @@ def run(args):
             out = mig.focusing_length(args.beta, args.ca, start=args.start,
                                       resolution=args.resolution, walls=args.walls, dt=args.dt,
                                       t_transient=args.t_transient, t_window=args.t_window,
-                                      on_point=on_point)
+                                      on_point=on_point,
+                                      interior_viscosity_ratio=args.interior_viscosity_ratio)
         first = out.pop("points")[0]
         res = dict(out)
         res.update(y0=first["y"], z0=first["z"], v_y=first["v_y"], v_z=first["v_z"],
@@ -144,7 +156,8 @@ def run(args):
         res = mig.quasi_steady_velocity(args.beta, args.ca, args.y, args.z,
                                         resolution=args.resolution, dt=args.dt, walls=args.walls,
                                         t_transient=args.t_transient, t_window=args.t_window,
-                                        return_runs=bool(args.plot))
+                                        return_runs=bool(args.plot),
+                                        interior_viscosity_ratio=args.interior_viscosity_ratio)
     if args.plot:
         _plot(args.plot, res, args.trajectory)
     res.pop("_runs", None)
@@ -163,5 +176,6 @@ def run(args):
         print(f"beta={res['beta']} Ca={res['ca']} (y,z)=({res['y']},{res['z']}) H: "
               f"v_y={res['v_y']:.4e} v_z={res['v_z']:.4e} (+-{res['v_error']:.1e}) u_mean; "
               f"D={res['deformation']:.4f}, orientation {res['orientation_deg']:.1f} deg; "
+              f"interior viscosity ratio {res['interior_viscosity_ratio']:g}; "
               f"{res['wall_time_s']:.1f} s; walls: {res['walls']}")
     return 0
