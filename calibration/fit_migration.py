@@ -433,9 +433,10 @@ class FocusTableFit:
 
 
 def write_migration_artifact(path, surface, table, *, name="migration", model, model_version,
-                             campaign_hash, extra=None):
+                             campaign_hash, extra=None, interior_viscosity_ratio=1.0):
     """Write a ``migration_surface`` artifact from fitted :class:`MigrationSurfaceFit` and
-    :class:`FocusTableFit` objects; returns the JSON path."""
+    :class:`FocusTableFit` objects; returns the JSON path. ``interior_viscosity_ratio``: the
+    particle the records simulated (``params["interior_viscosity_ratio"]``)."""
     from .artifact_writer import write_artifact
 
     fit_errors = dict(surface.cv_errors_)
@@ -451,6 +452,7 @@ def write_migration_artifact(path, surface, table, *, name="migration", model, m
         + table.max_rel_error_
     fit_errors["n_samples"] = float(surface.n_samples_)
     params = {**surface.artifact_params(), **table.artifact_params()}
+    params["interior_viscosity_ratio"] = float(interior_viscosity_ratio)
     params["power_law"] = focus_power_laws(table, surface.beta_range_, surface.ca_range_,
                                            v_y=surface.model_().v_y)
     domain = {"beta": {"lo": surface.beta_range_[0], "hi": surface.beta_range_[1], "log": True},
@@ -529,6 +531,21 @@ def records_to_arrays(records):
     return {k: np.array(v) for k, v in cols.items()}
 
 
+def records_viscosity_ratio(records):
+    """The one interior viscosity ratio of the records (a point's parameter, else its output;
+    records from before the parameter existed simulated λ = 1). Mixed ratios: ``ValueError``
+    (one surface describes one particle)."""
+    values = set()
+    for r in records:
+        lam = r.params.get("interior_viscosity_ratio",
+                           r.outputs.get("interior_viscosity_ratio", 1.0))
+        values.add(float(lam))
+    if len(values) > 1:
+        raise ValueError(f"the records mix interior viscosity ratios {sorted(values)}; fit one "
+                         f"particle at a time")
+    return values.pop() if values else 1.0
+
+
 def fit_campaign(records, out, spec, **hyper):
     """Registry fitter: campaign records -> ``migration`` artifact in ``out``; returns its path.
 
@@ -544,7 +561,8 @@ def fit_campaign(records, out, spec, **hyper):
         surface.model_().v_y, surface.beta_range_, surface.ca_range_)
     return write_migration_artifact(out, surface, table, name=spec.artifact_name,
                                     model=model, model_version=version,
-                                    campaign_hash=records_hash(records))
+                                    campaign_hash=records_hash(records),
+                                    interior_viscosity_ratio=records_viscosity_ratio(records))
 
 
 def migration_plan(betas, cas, n_positions, seed=0, position_max=0.95,

@@ -178,3 +178,19 @@ def test_pump_fit_and_optimum():
     assert not f.optimum_at_boundary_
     with pytest.raises(ValueError, match="degree"):
         PumpCorrelationFit(degree=20).fit(x, Q_over_a3omega=q)
+
+
+def test_records_state_one_interior_viscosity_ratio():
+    """The artifact records the particle of its records (``params.interior_viscosity_ratio``):
+    a point's parameter, else its output, else 1 (records from before the parameter); a mix of
+    particles is refused."""
+    from calibration.campaign import Record
+    from calibration.fit_migration import records_viscosity_ratio
+
+    legacy = Record("a", {"beta": 0.3}, {"v_y": 0.0})
+    zero = Record("b", {"beta": 0.3, "interior_viscosity_ratio": 0.0}, {"v_y": 0.0})
+    out_zero = Record("c", {"beta": 0.3}, {"v_y": 0.0, "interior_viscosity_ratio": 0.0})
+    assert records_viscosity_ratio([legacy, legacy]) == 1.0
+    assert records_viscosity_ratio([zero, out_zero]) == 0.0
+    with pytest.raises(ValueError, match="mix interior viscosity ratios"):
+        records_viscosity_ratio([legacy, zero])
