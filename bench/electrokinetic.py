@@ -1,11 +1,13 @@
 """Electrokinetic full model: cost of one trajectory and of its Laplace solve.
 
-1. One rigid-particle trajectory through the default sorter (r1 = 60, r2 = 120 um, r_p = 10 um,
-   E = 30 kV/m) at the resolution checked in docs/electrokinetic.md (25 um far, 2 um at the
-   particle), midpoint rule with 10 um steps: wall time, steps, positions solved (each position:
-   gmsh mesh, one Laplace solve, one P2 gradient projection, one Stokes factorisation and four
-   Stokes back-substitutions). Target <= 2 min on 2 cores. ``--positions N`` instead times N
-   positions along the inlet channel and reports the per-position cost.
+1. One trajectory through the default sorter (r1 = 60, r2 = 120 um, r_p = 10 um, E = 30 kV/m)
+   at the resolution checked in docs/electrokinetic.md (25 um far, 2 um at the particle),
+   midpoint rule with 10 um steps: wall time, steps, positions solved (each position: gmsh mesh,
+   one Laplace solve, one P2 gradient projection, one Stokes factorisation and four Stokes
+   back-substitutions; a soft particle adds a mesh, a Laplace solve and a neo-Hookean Newton solve
+   per shape iteration). Rigid by default, ``--shear-modulus G`` (Pa) for the soft particle.
+   Target <= 2 min on 2 cores. ``--positions N`` instead times N rigid positions along the inlet
+   channel and reports the per-position cost.
 2. The Laplace solve of one position (scikit-fem P2 assembly + SuperLU) against a pyamg
    smoothed-aggregation solve of the P1 Poisson problem of the same number of unknowns on a
    square grid (pyamg.gallery.poisson), in the same run: ratio reported.
@@ -46,7 +48,7 @@ def _laplace_vs_pyamg():
             "laplace_s": t_fem, "pyamg_poisson_s": t_amg, "ratio": t_fem / t_amg}
 
 
-def _trajectory(positions):
+def _trajectory(positions, shear_modulus=None):
     import numpy as np
 
     from fullmodels.electrokinetic import geometry, trajectory
@@ -61,10 +63,11 @@ def _trajectory(positions):
                                    25e-6, 2e-6)
         wall = time.perf_counter() - t0
         return {"positions": positions, "wall_s": wall, "per_position_s": wall / positions}
-    tr = trajectory.rigid_trajectory(dev, 10e-6, (-160e-6, 20e-6), 30e3, h=25e-6, h_particle=2e-6,
-                                     step=10e-6)
+    tr = trajectory.particle_trajectory(dev, 10e-6, (-160e-6, 20e-6), 30e3, h=25e-6,
+                                        h_particle=2e-6, step=10e-6, shear_modulus=shear_modulus)
     wall = time.perf_counter() - t0
-    return {"steps": len(tr.t), "positions": tr.solves, "wall_s": wall,
+    return {"shear_modulus_Pa": shear_modulus, "steps": len(tr.t), "positions": tr.solves,
+            "shape_iterations": tr.shape_iterations, "wall_s": wall,
             "per_position_s": wall / tr.solves, "outlet": tr.outlet,
             "exit_position_m": tr.exit_position_m, "target_s": 120.0}
 
@@ -72,10 +75,12 @@ def _trajectory(positions):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--positions", type=int, default=0, help="time N positions instead of a full path")
+    ap.add_argument("--shear-modulus", type=float, default=None,
+                    help="Pa: time the soft particle's path (default: rigid)")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
     out = {"load_average": os.getloadavg()[0], "laplace": _laplace_vs_pyamg(),
-           "trajectory": _trajectory(a.positions)}
+           "trajectory": _trajectory(a.positions, a.shear_modulus)}
     print(json.dumps(out, indent=None if a.json else 1))
     return 0
 

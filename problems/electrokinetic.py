@@ -16,6 +16,8 @@ PARAMETERS = ParameterTable(
     Parameter("r2", "m", 0.0, None, "radius of the falling quarter-circle", lo_open=True),
     Parameter("particle_radius", "m", 0.0, CHANNEL_WIDTH / 4, "particle radius r_p",
               lo_open=True, hi_open=True),
+    Parameter("shear_modulus", "Pa", 0.0, None, "shear modulus G of the neo-Hookean particle "
+              "(absent: rigid)", lo_open=True),
     Parameter("start_x", "m", None, None, "path start, x (hump top at x = 0)"),
     Parameter("start_y", "m", 0.0, CHANNEL_WIDTH, "path start, y (inlet floor at y = 0)",
               lo_open=True, hi_open=True),

@@ -112,6 +112,82 @@ class EllipseArc:
 
 
 @dataclass(frozen=True)
+class FourierArc:
+    """Piece of the closed curve x(t) = centre + radius (cos t, sin t)
+    + sum_m (cos_m cos m t + sin_m sin m t) between the parameters ``t0`` and ``t1`` (a hole is
+    traversed clockwise: t1 < t0); the fluid lies outside. ``cos``/``sin`` are tuples of (x, y)
+    pairs, mode 0 first. The deformed particle's surface: t is the material point's angle on the
+    undeformed circle, so the parameter of a surface point is its reference angle."""
+
+    centre: tuple
+    radius: float
+    cos: tuple
+    sin: tuple
+    t0: float
+    t1: float
+    tag: str
+
+    def points(self, t):
+        t = np.atleast_1d(np.asarray(t, float))
+        m = np.arange(len(self.cos))
+        c, s = np.cos(np.multiply.outer(t, m)), np.sin(np.multiply.outer(t, m))
+        base = self.radius * np.column_stack([np.cos(t), np.sin(t)]) + np.asarray(self.centre)
+        return base + c @ np.asarray(self.cos) + s @ np.asarray(self.sin)
+
+    def derivative(self, t):
+        t = np.atleast_1d(np.asarray(t, float))
+        m = np.arange(len(self.cos))
+        c, s = np.cos(np.multiply.outer(t, m)), np.sin(np.multiply.outer(t, m))
+        base = self.radius * np.column_stack([-np.sin(t), np.cos(t)])
+        return base + (-s * m) @ np.asarray(self.cos) + (c * m) @ np.asarray(self.sin)
+
+    def parameter(self, points, samples=512):
+        """Curve parameter (reference angle) of the curve point nearest to each of ``points``:
+        the nearest of ``samples`` samples of this piece, then Newton steps on the distance."""
+        p = np.asarray(points, float)
+        ts = np.linspace(self.t0, self.t1, samples)
+        xs = self.points(ts)
+        t = ts[np.argmin(((p[:, None, :] - xs[None]) ** 2).sum(-1), axis=1)]
+        lo, hi = min(self.t0, self.t1), max(self.t0, self.t1)
+        for _ in range(3):
+            d, x1 = self.points(t) - p, self.derivative(t)
+            h = 1e-4
+            x2 = (self.derivative(t + h) - self.derivative(t - h)) / (2 * h)
+            f1 = (d * x1).sum(1)
+            f2 = (x1 * x1).sum(1) + (d * x2).sum(1)
+            t = np.clip(t - f1 / f2, lo, hi)
+        return t
+
+    def normal(self, points):
+        d = self.derivative(self.parameter(points))
+        n = np.column_stack([-d[:, 1], d[:, 0]])   # into the closed curve: out of the fluid
+        return n / np.hypot(*n.T)[:, None]
+
+    def distance(self, points):
+        p = np.asarray(points, float)
+        return np.hypot(*(self.points(self.parameter(p)) - p).T)
+
+
+SHAPE_QUANTUM = 1e-11                     # m: the deformed surface's coefficients are rounded to it
+
+
+def fourier_hole(centre, radius, cos, sin, tag="particle"):
+    """The deformed particle (:class:`FourierArc`, mode coefficients ``cos``/``sin`` (M + 1, 2)
+    of the surface displacement) as four clockwise pieces, like :func:`circle_hole`. The
+    coefficients are rounded to :data:`SHAPE_QUANTUM` (1e-6 of a 10 um radius, far below the
+    shape loop's tolerance) so that the same shape gives the same mesh key on every machine, and
+    shipped meshes of the verification cases are found without gmsh."""
+    def rounded(a):
+        q = np.round(np.asarray(a, float) / SHAPE_QUANTUM) * SHAPE_QUANTUM
+        return tuple(tuple(float(v) + 0.0 for v in row) for row in q)     # + 0.0: no -0.0
+
+    cos, sin = rounded(cos), rounded(sin)
+    ts = [0.0, -0.5 * math.pi, -math.pi, -1.5 * math.pi]
+    return tuple(FourierArc(tuple(centre), float(radius), cos, sin, ts[k], ts[k] - 0.5 * math.pi, tag)
+                 for k in range(4))
+
+
+@dataclass(frozen=True)
 class Domain:
     """Outer loop (counter-clockwise) plus holes (clockwise); ``particle`` names the hole or the
     part of the outer loop that is the particle surface (centre and radius for the size field)."""
@@ -173,7 +249,7 @@ def slit_with_particle(half_width, length, particle, centre=(0.0, 0.0)):
 
 
 def _hole_size(hole):
-    if isinstance(hole[0], Arc):
+    if isinstance(hole[0], (Arc, FourierArc)):
         return hole[0].radius
     return max(hole[0].a, hole[0].b)
 

@@ -22,7 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .geometry import Arc, EllipseArc, Line
+from .geometry import Arc, EllipseArc, FourierArc, Line
+
+SPLINE_POINTS = 16                       # interior points of a gmsh spline per Fourier piece
 
 GMSH_UNIT = 1e-6                         # gmsh coordinates in micrometres
 SHIPPED = Path(__file__).with_name("meshes")
@@ -96,6 +98,11 @@ def build(domain, h, h_particle=None, grading=4.0):
                 p0, p1 = seg.point(seg.t0), seg.point(seg.t1)
                 major = seg.point(0.0)
                 c = geo.addEllipseArc(pt(p0), pt(seg.centre), pt(major), pt(p1))
+            elif isinstance(seg, FourierArc):
+                # gmsh's interpolating spline through samples of the curve (the slip uses the
+                # exact normal of the Fourier curve; the spline is within ~1e-5 radii of it)
+                xs = seg.points(np.linspace(seg.t0, seg.t1, SPLINE_POINTS + 2))
+                c = geo.addSpline([pt(tuple(x)) for x in xs])
             else:
                 raise TypeError(f"unknown segment {seg!r}")
             tagged.setdefault(seg.tag, []).append(c)

@@ -38,7 +38,7 @@ class State:
 
 
 def solve_state(tagged, props, centre, dirichlet=None, inlet_field=None, far_field=False,
-                include_dep=True, wall_tags=("wall",)):
+                include_dep=True, wall_tags=("wall",), disc=None, phi=None):
     """Potential, DEP force and force/torque-free particle velocity on one mesh.
 
     ``dirichlet`` = {tag: phi} fixes the potential on the ends (the device: phi0 at the inlet, 0 at

@@ -1,4 +1,4 @@
-"""Quasi-static trajectory of a rigid particle through the sorter, re-meshed at every position.
+"""Quasi-static trajectory of a rigid or soft particle through the sorter, re-meshed at every position.
 
 At zero Reynolds number the particle's velocity is a function of its position alone (Zhou et al.
 2016 keep the unsteady term of eq. 6, but rho a U / mu ~ 1e-5 here), so the path solves
@@ -6,8 +6,10 @@ dc/dt = U(c) with U from :func:`~.model.solve_state` on a fresh gmsh mesh around
 (no ALE mesh motion is needed). Integration: explicit midpoint rule (second order) with a step
 length fixed in space, dt = step / |U|.
 
-Only the rigid particle is modelled here: the neo-Hookean deformation of Zhou et al. (2016) is not
-implemented yet, so this is the infinitely stiff limit (G -> infinity) of their particles.
+With a shear modulus the particle is the incompressible neo-Hookean disc of Zhou et al. (2016,
+eqs. 12-14): at each position its quasi-static shape under the Maxwell and fluid tractions comes
+from :func:`~.soft_particle.soft_state`, warm-started from the previous position's shape. Without
+one it is rigid (the limit G -> infinity).
 The inlet potential phi0 is set so that the channel field upstream, without the particle, equals
 the requested field (the paper's "electric field intensity in the channel").
 """
@@ -34,13 +36,21 @@ class Trajectory:
     phi0: float = None
     solves: int = 0
     elements: list = field(default_factory=list)
+    shear_modulus: float = None          # None: rigid
+    deformation: list = field(default_factory=list)     # Taylor D at each position (soft)
+    surfaces: list = field(default_factory=list)        # (cos, sin) modes at each position (soft)
+    shape_iterations: int = 0            # potential + elastic solves of the shape loops (soft)
+
+
+def channel_potential(device, phi0, h):
+    """The potential of the device without a particle for inlet potential ``phi0``: (disc, phi)."""
+    disc = Discretisation(meshing.load_or_build(device.domain(), h))
+    return disc, potential.solve_potential(disc, _ends(phi0))
 
 
 def inlet_potential(device, channel_field, h):
     """phi0 giving the uniform field ``channel_field`` in the inlet channel without a particle."""
-    tagged = meshing.load_or_build(device.domain(), h)
-    disc = Discretisation(tagged)
-    phi = potential.solve_potential(disc, _ends(1.0))
+    disc, phi = channel_potential(device, 1.0, h)
     return channel_field / potential.mean_field(disc, phi, "inlet")
 
 
@@ -48,39 +58,87 @@ def _ends(phi0):
     return {"inlet": phi0, "outlet_lower": 0.0, "outlet_upper": 0.0}
 
 
-def velocity_at(device, props, radius, centre, phi0, h, h_particle, include_dep=True):
-    """Free rigid particle's velocity at ``centre`` (fresh mesh); returns (U (2,), n_elements)."""
+def rigid_state_at(device, props, radius, centre, phi0, h, h_particle, include_dep=True):
+    """The rigid particle's :class:`~.model.State` at ``centre`` on a fresh mesh."""
     if not device.contains_disc(centre, radius):
         raise ValueError(f"particle at {tuple(centre)} (radius {radius}) touches or leaves the channel")
     domain = device.domain(geometry.circle_hole(tuple(centre), radius), tuple(centre))
     tagged = meshing.load_or_build(domain, h, h_particle, 4.0)
-    state = solve_state(tagged, props, tuple(centre), dirichlet=_ends(phi0), include_dep=include_dep)
-    return state.motion.velocity, tagged.n_elements
+    return solve_state(tagged, props, tuple(centre), dirichlet=_ends(phi0), include_dep=include_dep)
 
 
-def rigid_trajectory(device, radius, start, channel_field, props=None, h=20e-6, h_particle=None,
-                     step=10e-6, max_steps=200, include_dep=True, stop_x=None):
+def velocity_at(device, props, radius, centre, phi0, h, h_particle, include_dep=True):
+    """Free rigid particle's velocity at ``centre`` (fresh mesh); returns (U (2,), n_elements)."""
+    state = rigid_state_at(device, props, radius, centre, phi0, h, h_particle, include_dep)
+    return state.motion.velocity, state.disc.tagged.n_elements
+
+
+def soft_state_at(device, props, disc, centre, phi0, h, h_particle, include_dep=True, **carried):
+    """The neo-Hookean particle ``disc``'s :class:`~.soft_particle.SoftState` at ``centre``."""
+    from . import soft_particle
+
+    return soft_particle.soft_state(lambda hole: _device_domain(device, hole, centre), props, disc,
+                                    centre, h, h_particle, dirichlet=_ends(phi0),
+                                    include_dep=include_dep, **carried)
+
+
+def _device_domain(device, hole, centre):
+    """The sorter around a (deformed) particle hole; ``ValueError`` when it does not fit."""
+    reach = max(float(np.hypot(*(seg.points(np.linspace(seg.t0, seg.t1, 33))
+                                 - np.asarray(centre)).T).max()) for seg in hole)
+    if not device.contains_disc(centre, reach):
+        raise ValueError(f"deformed particle at {tuple(centre)} (reach {reach:.3g} m) touches or "
+                         "leaves the channel")
+    return device.domain(hole, tuple(centre))
+
+
+def particle_trajectory(device, radius, start, channel_field, props=None, h=20e-6,
+                        h_particle=None, step=10e-6, max_steps=200, include_dep=True, stop_x=None,
+                        shear_modulus=None, progress=None):
     """Integrate the path from ``start`` until the centre passes ``stop_x`` (default: two radii
-    before the outlet plane). The outlet is the side of the divider's centre line the particle is
-    on there; the exit position is measured from the outlet floor."""
+    before the outlet plane). ``shear_modulus`` (Pa) makes the particle a neo-Hookean disc; None
+    keeps it rigid. The outlet is the side of the divider's centre line the particle is on there;
+    the exit position is measured from the outlet floor. ``progress(x)`` is called at every
+    position (for a progress bar)."""
+    from .elastic_disc import NeoHookeanDisc
+
     props = props or Electrokinetics()
     h_particle = h_particle or radius / 10.0
     stop_x = device.x_outlet - 2.0 * radius if stop_x is None else stop_x
     phi0 = inlet_potential(device, channel_field, h)
-    out = Trajectory(phi0=float(phi0))
+    out = Trajectory(phi0=float(phi0), shear_modulus=shear_modulus)
+    disc = None if shear_modulus is None else NeoHookeanDisc(radius, shear_modulus)
+    carried = {"surface": None, "fluid_load": None}
+
+    def velocity(c, record):
+        if disc is None:
+            u, n = velocity_at(device, props, radius, c, phi0, h, h_particle, include_dep)
+            if record:
+                out.elements.append(n)
+            return u
+        st = soft_state_at(device, props, disc, c, phi0, h, h_particle, include_dep, **carried)
+        carried.update(surface=st.surface, fluid_load=st.fluid_load)
+        out.shape_iterations += st.iterations
+        if record:
+            out.elements.append(st.elements)
+            out.deformation.append(st.deformation)
+            out.surfaces.append(np.concatenate(st.surface).tolist())
+        return st.velocity
+
     c = np.asarray(start, float)
     t = 0.0
     for _ in range(max_steps):
-        u1, n = velocity_at(device, props, radius, c, phi0, h, h_particle, include_dep)
+        u1 = velocity(c, True)
         out.t.append(t)
         out.centres.append(c.tolist())
         out.velocities.append(u1.tolist())
-        out.elements.append(n)
+        if progress is not None:
+            progress(float(c[0]))
         if c[0] >= stop_x:
             break
         dt = step / np.hypot(*u1)
         mid = c + 0.5 * dt * u1
-        u2, _ = velocity_at(device, props, radius, mid, phi0, h, h_particle, include_dep)
+        u2 = velocity(mid, False)
         out.solves += 2
         c = c + dt * u2
         t += dt
@@ -91,3 +149,8 @@ def rigid_trajectory(device, radius, start, channel_field, props=None, h=20e-6, 
     out.exit_position_m = float(y - device.outlet_floor)
     out.solves += 1
     return out
+
+
+def rigid_trajectory(device, radius, start, channel_field, **kwargs):
+    """:func:`particle_trajectory` of the rigid particle (no shear modulus)."""
+    return particle_trajectory(device, radius, start, channel_field, shear_modulus=None, **kwargs)

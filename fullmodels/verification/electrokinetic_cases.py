@@ -15,6 +15,15 @@ dipole coefficient per unit length is pi b (a + b) with the field along a) carri
 F_ellipse / F_circle = (a + b) / (2a) with the major axis along E, (a + b) / (2b) across it.
 The semi-axes 6.25 and 4 um against r = 5 um are those of Zhou et al. (2016, fig. 3).
 
+ek-soft-cylinder: an incompressible neo-Hookean cylinder (radius a, shear modulus G) in a uniform
+field E0 (insulating, so its surface field is tangential, 2 E0 sin t, and the Maxwell traction a
+pressure eps E0^2 (1 - cos 2t)) elongates along E; at small strain plane-strain incompressible
+elasticity gives the Taylor deformation D = eps E0^2 / (3G) (derivation in
+fullmodels/electrokinetic/elastic_disc.py: u_r = -(p2 a / 3G) cos 2t for a pressure p2 cos 2t,
+Timoshenko & Goodier 1970, §43). Checks the whole shape loop (Maxwell traction on the deformed
+mesh, Fourier load, nonlinear disc, fixed point) in a wide slit with equal zeta potentials (no
+flow); at larger strain D falls below the linear value (reported, not judged).
+
 ek-keh-anderson: a rigid sphere (radius a) on the axis of an infinitely long tube (radius R),
 axisymmetric, far field E0 along the axis: f = U_p / ((1 - zeta_w/zeta_p) U0) against the series of
 Keh & Anderson (1985, J. Fluid Mech. 153, 417; quoted as eq. 15 of Zhou et al. 2016)
@@ -49,6 +58,15 @@ DEP_OUTER = 10.0                             # outer circle radius / a
 DEP_MESHES = {"fast": [(0.1,)], "full": [(0.2,), (0.1,), (0.05,)]}
 DEP_TOL = 5e-3
 ELLIPSE = (6.25e-6, 4e-6)
+
+SOFT_RADIUS = 10e-6
+SOFT_HALF_WIDTH = 20.0                        # slit half-width / a (field correction ~ (a/H)^2)
+SOFT_MESHES = {"fast": [(4.0, 0.1)], "full": [(4.0, 0.2), (4.0, 0.1), (2.0, 0.05)]}  # far/a, particle/a
+SOFT_SMALL_STRAIN = 1e-3                      # D of the judged point: G = eps E0^2 / (3 D)
+SOFT_LARGE = {"fast": (), "full": (0.01, 0.04)}                  # linear D of the reported points
+SOFT_TOL = 1e-2
+SOURCE_SOFT = ("plane-strain incompressible elasticity of a disc under eps E0^2 (1 - cos 2t): "
+               "D = eps E0^2/(3G) (Timoshenko & Goodier 1970, §43)")
 
 KA_RATIOS = {"fast": (0.2, 0.5), "full": (0.1, 0.2, 0.3, 0.4, 0.5, 0.6)}
 KA_MESHES = {"fast": [(0.3, 0.1)], "full": [(0.3, 0.1), (0.3, 0.05)]}
@@ -149,6 +167,37 @@ def dep_case(level):
     out.append(result("ek-dep-cylinder ellipse/circle, major axis across E", eparams,
                       float(across[0] / forces[-1]), (A + B) / (2 * B), DEP_TOL, SOURCE_DEP))
     return out
+
+
+def soft_cylinder_deformation(linear_D, mesh):
+    """Taylor deformation of the neo-Hookean cylinder whose linear theory gives ``linear_D``."""
+    from fullmodels.electrokinetic import geometry, soft_particle
+    from fullmodels.electrokinetic.elastic_disc import NeoHookeanDisc
+    from fullmodels.electrokinetic.model import Electrokinetics
+
+    a = SOFT_RADIUS
+    props = Electrokinetics(zeta_wall=PROPS["zeta_particle"], **PROPS)    # equal zetas: no flow
+    G = PROPS["permittivity"] * E0**2 / (3.0 * linear_D)
+    hf, hp = mesh
+    st = soft_particle.soft_state(
+        lambda hole: geometry.slit_with_particle(SOFT_HALF_WIDTH * a, 2 * SOFT_HALF_WIDTH * a, hole),
+        props, NeoHookeanDisc(a, G), (0.0, 0.0), hf * a, hp * a, inlet_field=E0, far_field=True)
+    return st.deformation, st.elements, st.iterations, G
+
+
+@register("ek-soft-cylinder")
+def soft_cylinder_case(level):
+    rows = [soft_cylinder_deformation(SOFT_SMALL_STRAIN, m) for m in SOFT_MESHES[level]]
+    params = {"radius_m": SOFT_RADIUS, "E0_V_per_m": E0, "shear_modulus_Pa": rows[-1][3],
+              "slit_half_width_over_a": SOFT_HALF_WIDTH}
+    details = {"D_over_linear_by_mesh": [r[0] / SOFT_SMALL_STRAIN for r in rows],
+               "elements": [r[1] for r in rows], "shape_iterations": [r[2] for r in rows],
+               "meshes_far_particle_over_a": SOFT_MESHES[level]}
+    for D in SOFT_LARGE[level]:
+        d, _, it, G = soft_cylinder_deformation(D, SOFT_MESHES[level][-1])
+        details[f"D/linear at linear D={D} (G={G:.3g} Pa)"] = d / D
+    return [result("ek-soft-cylinder", params, rows[-1][0], SOFT_SMALL_STRAIN, SOFT_TOL,
+                   SOURCE_SOFT, details)]
 
 
 def keh_anderson(ratio):

@@ -55,6 +55,8 @@ def test_electrokinetic_spec_checks_its_parameters_before_meshing():
     with pytest.raises(ValueError, match="lack"):
         MODEL.run({"field": 3e4})
     with pytest.raises(ValueError, match="unknown key"):
-        MODEL.run({**ok, "shear_modulus": 20.0})   # not modelled yet: refused, not ignored
+        MODEL.run({**ok, "youngs_modulus": 20.0})   # refused, not ignored
+    with pytest.raises(ValueError, match="shear_modulus = -20.0 is outside"):
+        MODEL.run({**ok, "shear_modulus": -20.0})
     with pytest.raises(ValueError, match="on or outside a wall"):
         MODEL.run({**ok, "start_y": 5e-6})

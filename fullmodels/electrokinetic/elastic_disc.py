@@ -1,0 +1,224 @@
+"""Quasi-static shape of an incompressible neo-Hookean disc under a surface load.
+
+Zhou et al. (2016, §2.3) model the particle as an incompressible neo-Hookean solid of shear modulus
+G deformed by the Maxwell stress (eqs. 12-14) and the fluid stress. Its viscous relaxation time
+mu/G (50 us at G = 20 Pa) is far below the transit time (~0.1 s), so the shape at each position is
+the elastic equilibrium under the current surface traction (docs/electrokinetic.md, "Soft
+particle").
+
+Plane strain, total Lagrangian, mixed displacement/pressure (Taylor-Hood P2/P1 on the quadratic
+disc mesh of scikit-fem, ``MeshTri2.init_circle``). Stored energy W = (G/2)(tr C - 2) - p (J - 1)
+(the out-of-plane stretch is 1, so tr C + 1 = I1), first Piola-Kirchhoff stress
+P = G F - p J F^-T; incompressibility J = det F = 1 is imposed weakly with the P1 pressure. The
+load is a dead load on the reference circle, given as the force per unit reference angle
+g(Theta) in a truncated Fourier series (:class:`SurfaceLoad`); the coupling loop in
+:mod:`.soft_particle` re-evaluates it on the deformed shape until the shape stops changing, so the
+converged shape carries the traction of its own deformed surface. Rigid motions are removed by
+Lagrange multipliers (mean displacement and mean rotation zero), which also absorb any small
+imbalance of the load (reported as ``imbalance``).
+
+Newton's method with the exact tangent; it raises if it does not converge.
+
+Small-deformation check (tests): a pressure p2 cos 2Theta on a disc of radius a moves its surface
+radially by u_r = -(p2 a / 3G) cos 2Theta (plane-strain incompressible elasticity, Airy function
+(A r^2 + B r^4) cos 2Theta; Timoshenko & Goodier 1970, §43), so an insulating cylinder in a
+uniform field E0, whose surface pressure is eps E0^2 (1 - cos 2Theta), elongates along the field
+with Taylor deformation D = eps E0^2 / (3G).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class SurfaceLoad:
+    """Force per unit reference angle g(Theta) = a0 + sum_m (a_m cos m Theta + b_m sin m Theta)
+    (N/m per radian in 2D); ``cos``/``sin`` have shape (M + 1, 2) (row 0 of ``sin`` unused)."""
+
+    cos: np.ndarray
+    sin: np.ndarray
+
+    @classmethod
+    def from_point_forces(cls, theta, forces, modes):
+        """Fourier coefficients of a set of point forces ``forces`` (n, 2) at reference angles
+        ``theta`` (n,): the exact coefficients of the sum of delta functions, truncated at
+        ``modes`` (a quadrature of the traction over the deformed surface gives such a set)."""
+        theta = np.asarray(theta, float)
+        forces = np.asarray(forces, float)
+        m = np.arange(modes + 1)[:, None]
+        c, s = np.cos(m * theta), np.sin(m * theta)
+        a = c @ forces / np.pi
+        b = s @ forces / np.pi
+        a[0] *= 0.5
+        b[0] = 0.0
+        return cls(a, b)
+
+    def __call__(self, theta):
+        theta = np.asarray(theta, float)
+        m = np.arange(self.cos.shape[0])
+        c = np.cos(np.multiply.outer(theta, m))
+        s = np.sin(np.multiply.outer(theta, m))
+        return c @ self.cos + s @ self.sin
+
+    @property
+    def net_force(self):
+        return 2.0 * np.pi * self.cos[0]
+
+
+@dataclass
+class DiscShape:
+    """Solution: displacement (vector P2 dofs) and pressure (P1) on the reference disc, with the
+    boundary's displacement at the reference angles ``theta`` of the boundary nodes."""
+
+    displacement: np.ndarray
+    pressure: np.ndarray
+    theta: np.ndarray                      # reference angles of the boundary nodes (sorted)
+    boundary_displacement: np.ndarray      # (n, 2) at those angles
+    newton_iterations: int
+    imbalance: np.ndarray                  # net force (x, y) and torque of the load, taken up
+                                           # by the rigid-motion multipliers
+
+    def taylor_deformation(self, radius):
+        """D = (L - B)/(L + B) of the boundary, with L, B the largest and smallest diameters
+        through the centroid measured at the boundary nodes (exact for an ellipse sampled at
+        its axes; the tests use it at small strain, where the shape is an ellipse)."""
+        x = radius * np.column_stack([np.cos(self.theta), np.sin(self.theta)]) \
+            + self.boundary_displacement
+        x = x - x.mean(axis=0)
+        r = np.hypot(*x.T)
+        return float((r.max() - r.min()) / (r.max() + r.min()))
+
+
+class NeoHookeanDisc:
+    """Incompressible neo-Hookean disc of ``radius`` and ``shear_modulus`` (module docstring).
+
+    ``refinements`` sets the mesh (scikit-fem ``MeshTri2.init_circle``: 3 gives 256 curved
+    triangles with 64 boundary nodes). The mesh and the bases are built once and reused for every
+    load (the trajectory calls :meth:`solve` a few times per position)."""
+
+    def __init__(self, radius, shear_modulus, refinements=3):
+        from skfem import Basis, ElementTriP1, ElementTriP2, ElementVector, FacetBasis, MeshTri2
+
+        if not radius > 0 or not shear_modulus > 0:
+            raise ValueError(f"radius and shear modulus must be > 0, got {radius}, {shear_modulus}")
+        self.radius, self.shear_modulus = float(radius), float(shear_modulus)
+        mesh = MeshTri2.init_circle(refinements)
+        mesh = mesh.scaled(self.radius)
+        self.mesh = mesh
+        self.vector = Basis(mesh, ElementVector(ElementTriP2()), intorder=4)
+        self.pressure_basis = self.vector.with_element(ElementTriP1())
+        self.boundary = FacetBasis(mesh, ElementVector(ElementTriP2()),
+                                   facets=mesh.boundary_facets(), intorder=6)
+        d = self.vector.get_dofs(mesh.boundary_facets())
+        bx = np.concatenate([d.nodal["u^1"], d.facet["u^1"]])
+        by = np.concatenate([d.nodal["u^2"], d.facet["u^2"]])
+        loc = self.vector.doflocs[:, bx]
+        theta = np.mod(np.arctan2(loc[1], loc[0]), 2 * np.pi)
+        order = np.argsort(theta)
+        self._bx, self._by, self._theta = bx[order], by[order], theta[order]
+        self._component = np.zeros(self.vector.N, dtype=np.int64)
+        self._component[np.concatenate([self.vector.nodal_dofs[1], self.vector.facet_dofs[1]])] = 1
+        self.rigid_rows = self.rigid_constraint_rows()
+
+    def rigid_constraint_rows(self):
+        """Rows of the mean displacement and mean rotation (3 x N)."""
+        from skfem import LinearForm, asm
+
+        @LinearForm
+        def mean_x(v, w):
+            return v[0]
+
+        @LinearForm
+        def mean_y(v, w):
+            return v[1]
+
+        @LinearForm
+        def rotation(v, w):
+            return w.x[0] * v[1] - w.x[1] * v[0]
+
+        return np.vstack([asm(f, self.vector) for f in (mean_x, mean_y, rotation)])
+
+    def solve(self, load, initial=None, tol=1e-10, max_iter=25):
+        """Equilibrium under ``load`` (:class:`SurfaceLoad`); Newton from ``initial`` (a
+        :class:`DiscShape`) or the undeformed disc. ``tol`` is on the residual relative to the
+        load's magnitude. Raises ``RuntimeError`` when Newton does not converge."""
+        from scipy.sparse import bmat, csr_matrix
+        from scipy.sparse.linalg import spsolve
+        from skfem import BilinearForm, LinearForm, asm
+        from skfem.helpers import ddot, det, grad, inv, mul, transpose
+
+        G = self.shear_modulus
+        R = self.radius
+
+        @LinearForm
+        def external(v, w):
+            theta = np.arctan2(w.x[1], w.x[0])
+            g = load(theta)                           # (..., 2) force per radian
+            return (g[..., 0] * v[0] + g[..., 1] * v[1]) / R   # dS = R dTheta
+
+        f_ext = asm(external, self.boundary)
+        nu, n_p = self.vector.N, self.pressure_basis.N
+        u = np.zeros(nu) if initial is None else initial.displacement.copy()
+        p = np.zeros(n_p) if initial is None else initial.pressure.copy()
+        lam = np.zeros(3)
+
+        def kinematics(w):
+            F = grad(w["u"])
+            F = F + np.eye(2)[:, :, None, None]
+            J = det(F)
+            FinvT = transpose(inv(F))
+            return F, J, FinvT
+
+        @LinearForm
+        def internal_u(v, w):
+            F, J, FinvT = kinematics(w)
+            P = G * F - w["p"] * J * FinvT
+            return ddot(P, grad(v))
+
+        @LinearForm
+        def internal_p(q, w):
+            _, J, _ = kinematics(w)
+            return -(J - 1.0) * q
+
+        @BilinearForm
+        def tangent_uu(du, v, w):
+            _, J, FinvT = kinematics(w)
+            gdu, gv = grad(du), grad(v)
+            a = ddot(FinvT, gdu) * ddot(FinvT, gv) - ddot(mul(FinvT, mul(transpose(gdu), FinvT)), gv)
+            return G * ddot(gdu, gv) - w["p"] * J * a
+
+        @BilinearForm
+        def tangent_pu(du, q, w):
+            _, J, FinvT = kinematics(w)
+            return -J * ddot(FinvT, grad(du)) * q
+
+        scale = max(np.abs(f_ext).max(), 1e-300)
+        C = csr_matrix(self.rigid_rows)
+        for it in range(1, max_iter + 1):
+            uf = self.vector.interpolate(u)
+            pf = self.pressure_basis.interpolate(p)
+            r_u = asm(internal_u, self.vector, u=uf, p=pf) - f_ext + C.T @ lam
+            r_p = asm(internal_p, self.pressure_basis, u=uf)
+            r_c = C @ u
+            res = np.concatenate([r_u, r_p, r_c])
+            if np.abs(res).max() <= tol * scale and it > 1:
+                break
+            Kuu = asm(tangent_uu, self.vector, u=uf, p=pf)
+            Kpu = asm(tangent_pu, self.vector, self.pressure_basis, u=uf)
+            K = bmat([[Kuu, Kpu.T, C.T], [Kpu, None, None], [C, None, None]], format="csc")
+            dx = spsolve(K, -res)
+            if not np.all(np.isfinite(dx)):
+                raise RuntimeError("neo-Hookean disc: singular Newton system")
+            u += dx[:nu]
+            p += dx[nu:nu + n_p]
+            lam += dx[nu + n_p:]
+        else:
+            raise RuntimeError(f"neo-Hookean disc: Newton did not converge in {max_iter} "
+                               f"iterations (residual {np.abs(res).max() / scale:.2e} of the load)")
+        bd = np.column_stack([u[self._bx], u[self._by]])
+        loc = self.vector.doflocs
+        net = np.array([f_ext[self._component == 0].sum(), f_ext[self._component == 1].sum(),
+                        np.sum(np.where(self._component == 0, -loc[1], loc[0]) * f_ext)])
+        return DiscShape(u, p, self._theta.copy(), bd, it, net)

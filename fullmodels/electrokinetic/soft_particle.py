@@ -1,0 +1,170 @@
+"""A soft particle at one position: the quasi-static shape and the free motion of that shape.
+
+Zhou et al. (2016, §2.3, eqs. 12-14) deform an incompressible neo-Hookean particle by the Maxwell
+stress and the fluid stress. Here (docs/electrokinetic.md, "Soft particle"):
+
+1. the fluid domain is meshed around the current shape (a :func:`~.geometry.fourier_hole`),
+2. the potential is solved and the Maxwell traction sigma_E . n_p sampled at the facet quadrature
+   points of the particle surface, each weighted by its arc length (point forces at the points'
+   reference angles, the parameters of the Fourier curve),
+3. the traction of the fluid (-p I + 2 mu E(u)) . n_p from the last flow solve is added (it is
+   ~1e-3 of the Maxwell traction at the seed's operating point, mu U / r_p against eps E^2 / 2,
+   so it is lagged by one flow solve instead of iterated),
+4. :class:`~.elastic_disc.NeoHookeanDisc` finds the equilibrium under that load (a dead load on
+   the reference circle),
+5. repeat from 1 with the new shape until the surface moves by less than ``tol`` particle radii
+   between iterations (a fixed point: the converged shape carries the traction of its own deformed
+   surface; the contraction factor is of order eps E^2 / G, so a few iterations suffice).
+
+The flow is then solved on the last mesh (the shape used there differs from the fixed point by
+less than ``tol``): rigid motion of the deformed shape plus Smoluchowski slip on it, force- and
+torque-free (:func:`~.model.solve_state`). The shape's own rate of change along the path is
+neglected (quasi-static; its relaxation time mu/G is ~1e-3 of the transit time).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import geometry, meshing, potential
+from .discretisation import Discretisation
+from .elastic_disc import DiscShape, SurfaceLoad
+from .model import solve_state
+
+MODES = 12                                # Fourier modes of the load and of the surface
+
+
+@dataclass
+class SoftState:
+    """Converged shape at one position, the free motion of that shape and the loop's cost."""
+
+    shape: DiscShape
+    surface: tuple                        # (cos, sin) coefficients (M + 1, 2) of the displacement
+    velocity: np.ndarray
+    angular_velocity: float
+    dep: np.ndarray
+    fluid_load: SurfaceLoad               # the fluid's traction here (lagged into the next load)
+    iterations: int
+    elements: int
+    deformation: float                    # Taylor D of the surface
+    state: object = None                  # the :class:`~.model.State` of the last mesh
+
+
+def surface_modes(shape, modes=MODES):
+    """Fourier coefficients (cos, sin), each (modes + 1, 2), of the boundary displacement of a
+    :class:`DiscShape` (least squares over its boundary nodes, which are nearly equally spaced)."""
+    th = shape.theta
+    m = np.arange(modes + 1)
+    A = np.hstack([np.cos(np.multiply.outer(th, m)), np.sin(np.multiply.outer(th, m[1:]))])
+    coef, *_ = np.linalg.lstsq(A, shape.boundary_displacement, rcond=None)
+    cos = coef[: modes + 1]
+    sin = np.vstack([np.zeros((1, 2)), coef[modes + 1:]])
+    return cos, sin
+
+
+def zero_surface(modes=MODES):
+    return np.zeros((modes + 1, 2)), np.zeros((modes + 1, 2))
+
+
+def _facet_basis(disc, element):
+    from skfem import FacetBasis
+
+    tagged = disc.tagged
+    return FacetBasis(tagged.mesh, element, facets=tagged.boundaries["particle"], intorder=6)
+
+
+def maxwell_point_forces(disc, phi, permittivity):
+    """Maxwell traction sigma_E . n_p (Zhou et al. 2016, eq. 14) times arc length at the facet
+    quadrature points of the particle surface: (points (n, 2), forces (n, 2))."""
+    fb = _facet_basis(disc, disc.scalar.elem)
+    g = fb.interpolate(phi).grad                       # (2, nf, nq)
+    E = -g
+    n = -fb.normals                                    # out of the particle
+    En = E[0] * n[0] + E[1] * n[1]
+    half = 0.5 * (E[0] ** 2 + E[1] ** 2)
+    t = permittivity * (E * En - half * n)
+    return _flatten(fb, t)
+
+
+def fluid_point_forces(disc, motion, viscosity):
+    """Fluid traction (-p I + mu (grad u + grad u^T)) . n_p times arc length at the particle's
+    facet quadrature points: (points, forces)."""
+    fv = _facet_basis(disc, disc.vector.elem)
+    fp = fv.with_element(disc.pressure.elem)
+    gu = fv.interpolate(motion.velocity_field).grad    # (2, 2, nf, nq)
+    p = np.asarray(fp.interpolate(motion.pressure))
+    n = -fv.normals
+    s = viscosity * (gu + np.swapaxes(gu, 0, 1))
+    t = np.stack([s[0, 0] * n[0] + s[0, 1] * n[1] - p * n[0],
+                  s[1, 0] * n[0] + s[1, 1] * n[1] - p * n[1]])
+    return _flatten(fv, t)
+
+
+def _flatten(fb, traction):
+    ds = fb.dx                                         # quadrature weight x facet Jacobian
+    x = np.asarray(fb.global_coordinates())            # (2, nf, nq)
+    pts = x.reshape(2, -1).T
+    forces = (traction * ds).reshape(2, -1).T
+    return pts, forces
+
+
+def load_from_points(hole, points, forces, modes=MODES):
+    """:class:`SurfaceLoad` of point forces on the deformed surface ``hole`` (its pieces give each
+    point's reference angle)."""
+    theta = np.empty(len(points))
+    # each point belongs to the piece it is nearest to
+    dist = np.stack([seg.distance(points) for seg in hole])
+    nearest = np.argmin(dist, axis=0)
+    for k, seg in enumerate(hole):
+        sel = nearest == k
+        if sel.any():
+            theta[sel] = seg.parameter(points[sel])
+    return SurfaceLoad.from_point_forces(np.mod(theta, 2 * np.pi), forces, modes)
+
+
+def soft_state(domain_with, props, disc, centre, h, h_particle, dirichlet=None, inlet_field=None,
+               far_field=False, surface=None, fluid_load=None, tol=1e-4, max_iter=12,
+               include_dep=True):
+    """The quasi-static shape and free motion of the neo-Hookean particle ``disc``
+    (:class:`~.elastic_disc.NeoHookeanDisc`) at ``centre`` (module docstring).
+
+    ``domain_with(hole)`` returns the fluid :class:`~.geometry.Domain` around a particle hole
+    (e.g. the sorter's; it may raise ``ValueError`` when the particle does not fit); ``dirichlet``,
+    ``inlet_field`` and ``far_field`` are the potential and flow ends of :func:`~.model.solve_state`.
+    ``surface`` and ``fluid_load`` carry the previous position's shape and fluid traction (warm
+    start). Raises ``RuntimeError`` when the shape does not converge in ``max_iter`` iterations
+    (surface change below ``tol`` particle radii between iterations)."""
+    R = disc.radius
+    cos, sin = surface if surface is not None else zero_surface()
+    shape = None
+    for it in range(1, max_iter + 1):
+        hole = geometry.fourier_hole(centre, R, cos, sin)
+        tagged = meshing.load_or_build(domain_with(hole), h, h_particle, 4.0)
+        dsc = Discretisation(tagged)
+        if inlet_field is not None:
+            phi = potential.solve_potential(dsc, {"outlet": 0.0}, {"inlet": inlet_field})
+        else:
+            phi = potential.solve_potential(dsc, dirichlet)
+        pts, f = maxwell_point_forces(dsc, phi, props.permittivity)
+        load = load_from_points(hole, pts, f)
+        if fluid_load is not None:
+            load = SurfaceLoad(load.cos + fluid_load.cos, load.sin + fluid_load.sin)
+        shape = disc.solve(load, initial=shape)
+        new_cos, new_sin = surface_modes(shape)
+        change = float(np.abs(np.concatenate([new_cos - cos, new_sin - sin])).max()) / R
+        if change < tol:
+            break
+        cos, sin = new_cos, new_sin
+    else:
+        raise RuntimeError(f"soft particle shape did not converge at {tuple(centre)} in "
+                           f"{max_iter} iterations (surface change {change:.2e} radii)")
+    state = solve_state(tagged, props, tuple(centre), dirichlet=dirichlet, inlet_field=inlet_field,
+                        far_field=far_field, include_dep=include_dep, disc=dsc, phi=phi)
+    m = state.motion
+    fpts, ff = fluid_point_forces(state.disc, m, props.viscosity)
+    return SoftState(shape=shape, surface=(cos, sin), velocity=m.velocity,
+                     angular_velocity=m.angular_velocity, dep=state.dep,
+                     fluid_load=load_from_points(hole, fpts, ff), iterations=it,
+                     elements=tagged.n_elements, deformation=shape.taylor_deformation(R),
+                     state=state)
