@@ -185,6 +185,16 @@ def check_parameter(parameter, value, flag):
     return value
 
 
+def check_count(text, parameter, flag):
+    """An integer from the command line inside a row of a problem's parameter table, else
+    :class:`UsageError` naming ``flag`` (not an integer, or outside the accepted range)."""
+    try:
+        value = int(str(text))
+    except ValueError:
+        raise UsageError(f"{flag} must be an integer, got {text!r}") from None
+    return check_parameter(parameter, value, flag)
+
+
 def parse_number(text, name, lo=None, hi=None, lo_open=False, hi_open=False):
     """A dimensionless float from the command line, finite, optionally within [lo, hi].
 

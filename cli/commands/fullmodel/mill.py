@@ -50,18 +50,6 @@ def add_args(p):
     p.add_argument("--plot", metavar="PNG", help="grade efficiency and particle positions")
 
 
-def _integer(text, flag, table_name):
-    from cli.errors import UsageError
-    from cli.units import check_parameter
-    from problems.mill import PARAMETERS
-
-    try:
-        value = int(str(text))
-    except ValueError:
-        raise UsageError(f"{flag} must be an integer, got {text!r}") from None
-    return check_parameter(PARAMETERS[table_name], value, flag)
-
-
 def _sizes(text):
     from cli.errors import UsageError
     from cli.units import check_parameter, parse_quantity
@@ -124,7 +112,7 @@ def _plot(path, out, runs, geometry):
 def run(args):
     from cli.errors import UsageError
     from cli.paths import plot_file
-    from cli.units import check_parameter, parse_quantity
+    from cli.units import check_count, check_parameter, parse_quantity
     from problems.mill import PARAMETERS
 
     if args.plot:
@@ -138,8 +126,8 @@ def run(args):
         flag = "--" + name.replace("_", "-")
         values[name] = check_parameter(PARAMETERS[name], parse_quantity(
             getattr(args, name), kind, flag, positive=True), flag)
-    n = _integer(args.particles, "--particles", "particles")
-    seed = _integer(args.seed, "--seed", "seed")
+    n = check_count(args.particles, PARAMETERS["particles"], "--particles")
+    seed = check_count(args.seed, PARAMETERS["seed"], "--seed")
     for name in ("t_end", "t_limit"):
         steps = values[name] / values["dt"]
         if abs(steps - round(steps)) > 1e-9 * steps:

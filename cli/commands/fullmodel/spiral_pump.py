@@ -42,18 +42,6 @@ def add_args(p):
                                                 "polydata, ParaView)")
 
 
-def _count(text, flag, table_name):
-    from cli.errors import UsageError
-    from cli.units import check_parameter
-    from problems.spiral_pump import PARAMETERS
-
-    try:
-        value = int(str(text))
-    except ValueError:
-        raise UsageError(f"{flag} must be an integer, got {text!r}") from None
-    return check_parameter(PARAMETERS[table_name], value, flag)
-
-
 def _plot(path, profile, geometry, title):
     import matplotlib
 
@@ -83,7 +71,7 @@ def _plot(path, profile, geometry, title):
 def run(args):
     from cli.errors import UsageError
     from cli.paths import output_file, plot_file
-    from cli.units import check_parameter, parse_quantity
+    from cli.units import check_count, check_parameter, parse_quantity
     from problems.spiral_pump import PARAMETERS
 
     if args.plot:
@@ -101,8 +89,8 @@ def run(args):
     }
     for name, value in values.items():
         check_parameter(PARAMETERS[name], value, "--" + name.replace("_", "-"))
-    n = _count(args.particles, "--particles", "particles")
-    seed = _count(args.seed, "--seed", "seed")
+    n = check_count(args.particles, PARAMETERS["particles"], "--particles")
+    seed = check_count(args.seed, PARAMETERS["seed"], "--seed")
     steps = values["t_end"] / values["dt"]
     if abs(steps - round(steps)) > 1e-9 * steps:
         raise UsageError(f"--t-end {args.t_end} must be a whole number of --dt {args.dt} steps")

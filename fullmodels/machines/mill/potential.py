@@ -38,25 +38,19 @@ def solve_neumann(g_left, g_right, g_bottom, g_top, h):
     def add(r, c, v):
         rows.append(r.ravel()), cols.append(c.ravel()), vals.append(np.broadcast_to(v, r.shape).ravel())
 
-    # x direction: (chi[i+1] - 2 chi[i] + chi[i-1]) / h^2, ghosts mirrored with 2 h g
+    # per direction: (chi[i+1] - 2 chi[i] + chi[i-1]) / h^2; at an edge the missing neighbour
+    # is the ghost node, chi_ghost = chi_mirror + 2 h g
     I, K = np.meshgrid(np.arange(nx), np.arange(nz), indexing="ij")
-    add(idx, idx, -2.0 / h ** 2)
-    for step, edge, g in ((1, nx - 1, gr), (-1, 0, gl)):
-        nb = I + step
-        inside = (nb >= 0) & (nb < nx)
-        add(idx[inside], idx[nb[inside], K[inside]], 1.0 / h ** 2)
-        # at the edge the missing neighbour is the ghost: chi_ghost = chi_mirror + 2 h g
-        e = I == edge
-        add(idx[e], idx[edge - step, K[e]], 1.0 / h ** 2)
-        b[e] -= (2.0 * h * g[K[e]]) / h ** 2
-    add(idx, idx, -2.0 / h ** 2)
-    for step, edge, g in ((1, nz - 1, gt), (-1, 0, gb)):
-        nb = K + step
-        inside = (nb >= 0) & (nb < nz)
-        add(idx[inside], idx[I[inside], nb[inside]], 1.0 / h ** 2)
-        e = K == edge
-        add(idx[e], idx[I[e], edge - step], 1.0 / h ** 2)
-        b[e] -= (2.0 * h * g[I[e]]) / h ** 2
+    for J, n, high, low, other in ((I, nx, gr, gl, K), (K, nz, gt, gb, I)):
+        add(idx, idx, -2.0 / h ** 2)
+        for step, edge, g in ((1, n - 1, high), (-1, 0, low)):
+            nb = J + step
+            inside = (nb >= 0) & (nb < n)
+            e = J == edge
+            mirror = np.where(e, edge - step, nb)
+            pair = (mirror, other) if J is I else (other, mirror)
+            add(idx[inside | e], idx[pair][inside | e], 1.0 / h ** 2)
+            b[e] -= (2.0 * h * g[other[e]]) / h ** 2
     A = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
                       shape=(nx * nz, nx * nz))
     wx = np.ones(nx); wx[[0, -1]] = 0.5
