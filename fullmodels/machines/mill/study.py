@@ -151,3 +151,24 @@ def _zone_at(geometry, x, z):
         if x0 <= x <= x1 and z0 <= z <= z1:
             return zone
     return "C" if z > geometry.duct_top else "G"
+
+
+def operating_sweep(air_flows=(3.0, 5.0, 8.0), speeds_rpm=(800.0, 1000.0, 1250.0), sizes=None,
+                    particles=40, seed=1, t_limit=5.0, **kw):
+    """The grade efficiency at every air flow (at 1000 rpm) and every flywheel speed (at the
+    default air flow, 5 m³/s): ``[{air_flow_m3_per_s, speed_rpm, d50_m, sharpness,
+    equilibrium_orbit_d50_m, elutriation_d50_m, rows}]``."""
+    points = [(q, 1000.0) for q in air_flows] + [(5.0, n) for n in speeds_rpm
+                                                  if (5.0, n) not in [(q, 1000.0)
+                                                                      for q in air_flows]]
+    out = []
+    for q, n in points:
+        flow = MillAirFlow(air_flow=q, speed_rpm=n)
+        ge = grade_efficiency(flow, sizes=sizes, particles=particles, seed=seed,
+                              t_limit=t_limit, **kw)
+        out.append({"air_flow_m3_per_s": q, "speed_rpm": n, "d50_m": ge["d50_m"],
+                    "sharpness": ge["sharpness"],
+                    "equilibrium_orbit_d50_m": equilibrium_orbit_d50(flow)[0],
+                    "elutriation_d50_m": elutriation_d50(flow.duct_velocity),
+                    "rows": ge["rows"]})
+    return out
