@@ -112,7 +112,7 @@ class MillRun:
 
 
 def track_mill(flow=MillAirFlow(), diameter=1e-5, density=COAL_DENSITY, particles=360, seed=0,
-               t_end=0.72, dt=5e-5, chunk=0.01, contact="impulse", air_density=AIR_DENSITY,
+               t_end=0.72, dt=5e-5, chunk=0.02, contact="impulse", air_density=AIR_DENSITY,
                air_viscosity=AIR_VISCOSITY, snapshot_times=(0.22, 0.32, 0.42, 0.52, 0.72),
                stop_at_fate=False, fields=None, max_rounds=20000):
     """Coal particles of ``diameter`` injected uniformly over the inlet at the air's velocity

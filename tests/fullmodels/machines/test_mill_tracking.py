@@ -104,3 +104,27 @@ def test_grade_efficiency_at_two_particle_counts_agrees_within_binomial_error(fl
     for ra, rb in zip(a, b):
         err = math.hypot(ra["stderr"], rb["stderr"]) * 3 + 1.0 / 30
         assert abs(ra["coarse_fraction"] - rb["coarse_fraction"]) <= err, (ra, rb)
+
+
+def test_a_cfd_export_replaces_the_model_field(flow, tmp_path):
+    """The classifier's field written as a VTU point cloud (as a CFD export) and read back with
+    ``fields.gridded_from_vtk`` tracks 10 um particles through the classifier exactly as the
+    model's own field does (same passed count and times)."""
+    import meshio
+
+    from fullmodels.dem.fields import gridded_from_vtk
+    grid = flow.zone_field("C")
+    nx, ny, nz = grid.shape
+    o, h = np.asarray(grid.origin), np.asarray(grid.spacing)
+    I, J, K = np.meshgrid(np.arange(nx), np.arange(ny), np.arange(nz), indexing="ij")
+    pts = o + np.column_stack([I.ravel(), J.ravel(), K.ravel()]) * h
+    path = tmp_path / "classifier.vtu"
+    meshio.write(str(path), meshio.Mesh(pts, [("vertex", np.arange(len(pts))[:, None])],
+                                        point_data={"U": grid.values.reshape(-1, 3)}))
+    imported = gridded_from_vtk(str(path))
+    assert np.allclose(imported.values, grid.values, atol=1e-12)
+    a = track_mill(flow, diameter=1e-5, particles=3, seed=4, t_end=1.5, snapshot_times=())
+    b = track_mill(flow, diameter=1e-5, particles=3, seed=4, t_end=1.5, snapshot_times=(),
+                   fields={"C": imported})
+    assert (a.status == b.status).all() and np.allclose(a.clock, b.clock, atol=1e-12)
+    assert (a.status == PASSED).sum() >= 1
