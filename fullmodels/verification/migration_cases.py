@@ -19,7 +19,8 @@ import numpy as np
 
 from . import register, result
 
-# fast: the campaigns' coarse particle (305 nodes), 4.3 s; 598 nodes took 14 s (within 2.8 %)
+# fast: the campaigns' coarse particle (305 nodes), 4.3 s for the lambda = 1 runs alone (idle machine);
+# with the lambda = 0 and rigid-limit runs 5.6 s CPU (load 10); 598 nodes took 14 s (within 2.8 %)
 LEVEL_SHELLS = {"fast": 4, "full": 6}
 LEVEL_FEM = {"fast": (16, 8, 8), "full": (24, 12, 12)}
 

@@ -66,7 +66,7 @@ def test_interior_strain_rate_of_an_unstrained_particle_is_the_viscous_drop_rate
     ratio λ without surface tension: uniform interior strain rate 5E∞/(2λ + 3) (Taylor 1932;
     the traction balance of a sphere with uniform interior stress). Tolerance 5 %: the
     regularised-Stokeslet response of the 305-node mesh is 0.382 instead of 2/5 (measured:
-    1.618 instead of 5/3 at λ = 0, i.e. 2.9 % low)."""
+    1.617 instead of 5/3 at λ = 0, i.e. 3.0 % low)."""
     p = ElasticParticle(0.15, 0.05, n_shells=4, interior_viscosity_ratio=lam)
     u = p.rhs(p.x_ref, PureStrain(E_INF))
     e = p.mean_strain_rate(p.x_ref, u)
