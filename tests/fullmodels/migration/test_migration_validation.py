@@ -102,6 +102,22 @@ def test_rigid_limit_and_ca_exponent(points):
     assert q == pytest.approx(1.0, abs=0.1)
 
 
+def test_rigid_limit_does_not_depend_on_the_interior_viscosity(points):
+    """Rigid limit of the interior viscosity ratio: a particle that hardly deforms has hardly any
+    interior strain rate, so its interior viscosity cannot matter (Roscoe 1967: the viscosity
+    ratio enters through k = (2λ + 3)Ca/2). At Ca_e = 1e-3 the purely elastic particle (λ = 0) and
+    the default one (λ = 1) migrate alike: |v(λ = 0) − v(λ = 1)| < 1 % of |v(λ = 1)| (measured
+    6e-5 relative at β = 0.2 on the diagonal, docs/migration.md). The calibration point's λ = 1
+    run is the rigid-limit test's."""
+    a = points(0.3, 1e-3, 0.2, 0.1)
+    b = points(0.3, 1e-3, 0.2, 0.1, interior_viscosity_ratio=0.0)
+    diff = math.hypot(b["v_y"] - a["v_y"], b["v_z"] - a["v_z"]) / math.hypot(a["v_y"], a["v_z"])
+    print(f"Ca = 1e-3: v(lambda=0) = ({b['v_y']:.5e}, {b['v_z']:.5e}), v(lambda=1) = "
+          f"({a['v_y']:.5e}, {a['v_z']:.5e}), relative difference {diff:.2e}")
+    assert b["interior_viscosity_ratio"] == 0.0 and a["interior_viscosity_ratio"] == 1.0
+    assert diff < 0.01
+
+
 def test_convergence_under_particle_and_fem_refinement(points):
     """Convergence of v at one point: particle mesh 305 -> 598 -> 1035 nodes, FEM
     h = H/8 -> H/12, box 2H -> 4H, dt (and lag) halved: each within 5% of the calibration setting."""
