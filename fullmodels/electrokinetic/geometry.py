@@ -353,6 +353,28 @@ class SortingDevice:
         fall = self.outlet_floor + np.sqrt(np.clip(r2**2 - x**2, 0.0, None))
         return np.where(x < -r1, 0.0, np.where(x <= 0.0, rise, np.where(x <= r2, fall, self.outlet_floor)))
 
+    def wall_clearance(self, centre):
+        """Distance from ``centre`` to the nearest wall (m)."""
+        p = np.array([centre], float)
+        return min(float(s.distance(p)[0]) for s in self.loop() if s.tag == "wall")
+
+    def keep_clear(self, centre, reach, gap):
+        """``centre`` moved along the wall normal (the gradient of :meth:`wall_clearance`) until
+        its clearance is at least ``reach + gap``; returns (centre, moved)."""
+        c = np.asarray(centre, float).copy()
+        need = reach + gap
+        moved = False
+        for _ in range(8):
+            d = self.wall_clearance(c)
+            if d >= need * (1 - 1e-9):
+                break
+            e = 1e-3 * need
+            g = np.array([(self.wall_clearance(c + [e, 0]) - self.wall_clearance(c - [e, 0])) / (2 * e),
+                          (self.wall_clearance(c + [0, e]) - self.wall_clearance(c - [0, e])) / (2 * e)])
+            c = c + (need - d) * g / max(float(np.hypot(*g)), 1e-12)
+            moved = True
+        return c, moved
+
     def contains_disc(self, centre, radius):
         """True when a disc of ``radius`` at ``centre`` lies inside the channel, clear of the walls."""
         x, y = centre

@@ -40,6 +40,7 @@ class Trajectory:
     deformation: list = field(default_factory=list)     # Taylor D at each position (soft)
     surfaces: list = field(default_factory=list)        # (cos, sin) modes at each position (soft)
     shape_iterations: int = 0            # potential + elastic solves of the shape loops (soft)
+    wall_contacts: int = 0               # positions held at the minimum gap from a wall
 
 
 def channel_potential(device, phi0, h):
@@ -92,14 +93,24 @@ def _device_domain(device, hole, centre):
     return device.domain(hole, tuple(centre))
 
 
+MIN_GAP = 0.1                            # least wall gap, in particle radii (hard contact)
+
+
 def particle_trajectory(device, radius, start, channel_field, props=None, h=20e-6,
                         h_particle=None, step=10e-6, max_steps=200, include_dep=True, stop_x=None,
-                        shear_modulus=None, progress=None):
+                        shear_modulus=None, progress=None, min_gap=MIN_GAP):
     """Integrate the path from ``start`` until the centre passes ``stop_x`` (default: two radii
     before the outlet plane). ``shear_modulus`` (Pa) makes the particle a neo-Hookean disc; None
     keeps it rigid. The outlet is the side of the divider's centre line the particle is on there;
     the exit position is measured from the outlet floor. ``progress(x)`` is called at every
-    position (for a progress bar)."""
+    position (for a progress bar).
+
+    A step that would bring the particle's surface closer than ``min_gap`` particle radii to a
+    wall (e.g. onto the divider's tip) is ended at that gap instead, the centre moved back along
+    the wall normal: a frictionless hard contact. The gap's lubrication film is not resolved by
+    the mesh (its particle elements are r_p/5), and a touching particle cannot be meshed, so the
+    particle then slides along the wall, as a DEM contact of infinite stiffness would make it.
+    ``Trajectory.wall_contacts`` counts such positions (docs/electrokinetic.md)."""
     from .elastic_disc import NeoHookeanDisc
 
     props = props or Electrokinetics()
@@ -125,6 +136,12 @@ def particle_trajectory(device, radius, start, channel_field, props=None, h=20e-
             out.surfaces.append(np.concatenate(st.surface).tolist())
         return st.velocity
 
+    def clear(c):
+        reach = radius * (1.0 + (max(out.deformation[-1:], default=0.0)))
+        c, moved = device.keep_clear(c, reach, min_gap * radius)
+        out.wall_contacts += moved
+        return c
+
     c = np.asarray(start, float)
     t = 0.0
     for _ in range(max_steps):
@@ -137,10 +154,10 @@ def particle_trajectory(device, radius, start, channel_field, props=None, h=20e-
         if c[0] >= stop_x:
             break
         dt = step / np.hypot(*u1)
-        mid = c + 0.5 * dt * u1
+        mid = clear(c + 0.5 * dt * u1)
         u2 = velocity(mid, False)
         out.solves += 2
-        c = c + dt * u2
+        c = clear(c + dt * u2)
         t += dt
     else:
         raise RuntimeError(f"trajectory did not reach x = {stop_x} in {max_steps} steps")

@@ -70,3 +70,22 @@ def test_contains_disc_refuses_walls_hump_and_divider():
     assert not dev.contains_disc((0.0, 65e-6), 10e-6)               # on the hump top
     assert not dev.contains_disc((dev.x_divider + 50e-6, dev.divider_centre), 2e-6)   # inside the divider
     assert dev.contains_disc((dev.x_divider + 50e-6, dev.divider_centre + 20e-6), 10e-6)
+
+
+def test_keep_clear_holds_the_particle_at_the_least_gap_from_the_divider_tip():
+    """The hard contact of the trajectory: a centre 10.8 um from the divider's lower tip corner,
+    for a reach of 12 um and a gap of 1.2 um, is moved along the corner's normal to 13.2 um."""
+    import numpy as np
+
+    from fullmodels.electrokinetic import geometry
+
+    dev = geometry.SortingDevice(r1=71.69e-6, r2=108.31e-6)
+    corner = np.array([dev.x_divider, dev.divider_centre - 0.5 * dev.divider_thickness])
+    c0 = corner + np.array([-10.5e-6, -2.52e-6])
+    c, moved = dev.keep_clear(c0, 12e-6, 1.2e-6)
+    assert moved and dev.wall_clearance(c) >= 13.2e-6 * (1 - 1e-6)
+    # along the normal of the corner: the direction from the corner is kept
+    d0, d1 = (c0 - corner) / np.hypot(*(c0 - corner)), (c - corner) / np.hypot(*(c - corner))
+    assert np.dot(d0, d1) > 0.999
+    same, moved = dev.keep_clear(np.array([-160e-6, 20e-6]), 10e-6, 1e-6)   # 10 um gap: free
+    assert not moved and np.allclose(same, [-160e-6, 20e-6])
