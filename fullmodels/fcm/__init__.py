@@ -3,6 +3,6 @@
 Public API: :class:`FCMSystem` (``mobility``, ``resistance``), :class:`FCMResult`, :class:`LinearFlow`;
 analytic references in :mod:`fullmodels.fcm.theory`.
 """
-from .system import FCMResult, FCMSystem, LinearFlow, MIN_SIGMA_OVER_H, STRESSLET_BASIS, WALL_RULES
+from .system import FCMResult, FCMSystem, LinearFlow, NodalFlow, MIN_SIGMA_OVER_H, STRESSLET_BASIS, WALL_RULES
 
-__all__ = ["FCMSystem", "FCMResult", "LinearFlow", "MIN_SIGMA_OVER_H", "STRESSLET_BASIS", "WALL_RULES"]
+__all__ = ["FCMSystem", "FCMResult", "LinearFlow", "NodalFlow", "MIN_SIGMA_OVER_H", "STRESSLET_BASIS", "WALL_RULES"]

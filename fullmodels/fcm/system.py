@@ -63,7 +63,7 @@ from fullmodels.fem.mesh import BoxMesh as _BoxMesh
 from . import kernels as _k
 from .theory import sigma_dipole, sigma_monopole
 
-__all__ = ["FCMSystem", "FCMResult", "LinearFlow", "STRESSLET_BASIS", "WALL_RULES",
+__all__ = ["FCMSystem", "FCMResult", "LinearFlow", "NodalFlow", "STRESSLET_BASIS", "WALL_RULES",
            "MIN_SIGMA_OVER_H"]
 
 from problems.pumps import WALL_RULES  # noqa: E402  (one definition of the FCM wall rules)
@@ -112,6 +112,21 @@ class LinearFlow:
         omega = np.einsum("kji,ij->k", _EPS, g)     # omega_k = eps_kji d_j u_i
         e = 0.5 * (g + g.T)
         return V, np.broadcast_to(0.5 * omega, V.shape), np.broadcast_to(e, (len(V), 3, 3))
+
+
+class NodalFlow:
+    """Background flow given by its values at the Q2 nodes of the solver's mesh, ``velocity
+    (n_nodes, 3)`` (e.g. a Poiseuille profile, which Q2 represents exactly). Its particle averages
+    are the discrete Gaussian averages of the interpolant (Liu, Maxey & Karniadakis (2004), eqs. 6-8,
+    with the same quadrature and wall rule as the particle's own field), so curvature of the flow
+    enters the particle velocity as it does in FCM (``u(Y) + sigma1^2/2 lap u`` for a complete
+    Gaussian)."""
+
+    def __init__(self, velocity):
+        v = np.asarray(velocity, dtype=float)
+        if v.ndim != 2 or v.shape[1] != 3 or not np.all(np.isfinite(v)):
+            raise ValueError(f"velocity must be a finite (n_nodes, 3) array, got shape {np.shape(velocity)}")
+        self.velocity = np.ascontiguousarray(v)
 
 
 @dataclass
@@ -353,13 +368,24 @@ class FCMSystem:
         y = np.zeros((len(x), 11))
         if background is None:
             return y
-        if not isinstance(background, LinearFlow):
-            raise ValueError(f"background must be a LinearFlow or None, got {type(background).__name__}")
-        V, Om, E = background.averages(x)
+        if isinstance(background, NodalFlow):
+            V, Om, E = self._nodal_averages(x, background)
+        elif isinstance(background, LinearFlow):
+            V, Om, E = background.averages(x)
+        else:
+            raise ValueError(f"background must be a LinearFlow, a NodalFlow or None, got "
+                             f"{type(background).__name__}")
         y[:, 0:3] = V
         y[:, 3:6] = Om
         y[:, 6:11] = -np.einsum("kij,nij->nk", STRESSLET_BASIS, E)
         return y
+
+    def _nodal_averages(self, x, background):
+        if background.velocity.shape != (self.mesh.n_nodes, 3):
+            raise ValueError(f"NodalFlow has {background.velocity.shape[0]} nodes, the mesh has {self.mesh.n_nodes}")
+        V, A = self.stencil(x).average(background.velocity)
+        omega = np.einsum("kji,nij->nk", _EPS, A)
+        return V, 0.5 * omega, 0.5 * (A + A.transpose(0, 2, 1))
 
     def _stokes(self, st, m, x0, tol=None):
         load = st.spread(m[:, 0:3], self._dipoles(m))
@@ -461,7 +487,9 @@ class FCMSystem:
         st = self.stencil(x)
         _, A = st.average(u)
         E = 0.5 * (A + A.transpose(0, 2, 1))
-        if background is not None:
+        if isinstance(background, NodalFlow):
+            E = E + self._nodal_averages(x, background)[2]
+        elif background is not None:
             E = E + background.averages(x)[2]
         return FCMResult(forces=m[:, 0:3].copy(), torques=m[:, 3:6].copy(), velocities=y[:, 0:3].copy(),
                          angular_velocities=y[:, 3:6].copy(), stresslets=S, strain_rates=E,
@@ -481,7 +509,8 @@ class FCMSystem:
     # ------------------------------------------------------------------ public problems
     def mobility(self, positions, forces, torques=None, background=None):
         """Velocities of spheres under given forces (and torques) on the fluid: the FCM mobility
-        problem (Liu, Maxey & Karniadakis (2004), eqs. 3, 6-8). ``background`` is an optional :class:`LinearFlow`.
+        problem (Liu, Maxey & Karniadakis (2004), eqs. 3, 6-8). ``background`` is an optional :class:`LinearFlow`
+        or :class:`NodalFlow`.
         Returns :class:`FCMResult`."""
         x = self._check_positions(positions)
         N = len(x)
