@@ -3,7 +3,8 @@
 
 Modules: :mod:`.flows` (undisturbed channel flows), :mod:`.reciprocal` (the volume integral),
 :mod:`.channel` (the three Stokes problems and the lift at one position), :mod:`.slit` (plane
-Poiseuille flow between two walls), :mod:`.equilibrium` (roots of the lift profile, a → 0 limit). Method, validity and measurements:
+Poiseuille flow between two walls), :mod:`.duct` (the square duct: face-centred and diagonal
+equilibria), :mod:`.equilibrium` (roots of the lift profile, a → 0 limit). Method, validity and measurements:
 docs/inertia.md.
 """
 from .slit import SlitLift, slit_lift
