@@ -1,5 +1,5 @@
-"""Square-duct inertial lift (pytest -m validation; 98 s at load average 2–4, 695 s at ~10): equilibria of a
-rigid sphere at the four face centres (stable) and on the diagonals (saddles), and the
+"""Square-duct inertial lift (pytest -m validation; 98 s at load average 2–4, 695 s at ~10):
+equilibria of a rigid sphere at the four face centres (stable) and on the diagonals (saddles), and the
 face-centred position against the leading-order table of Hood, Lee & Roper (2015) (Hood 2017,
 Zenodo 10.5281/zenodo.833532, file HoLeal_channel_AR1_Re1_mesh8_05-14-15.mat).
 
