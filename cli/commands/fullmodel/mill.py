@@ -13,7 +13,8 @@ coal particles injected at the inlet with the air's velocity and tracked with th
 (drag of the seed's eq. 8, gravity, impulse wall contacts with the housing and the flywheel's
 swept cylinder) through the zonal air flow: the flywheel's Rankine swirl, the duct's plug flow and
 the classifier's vortex round its outlet tube. For each size it prints the fraction escaped through
-the outlet --t-end after injection (the seed's fig. 7 at 0.72 s) and where the particles are then,
+the outlet --t-end after injection (the seed's fig. 7 at 0.72 s) and where the particles are at
+the seed's snapshot times 0.22-0.52 s and then (figs. 3-6),
 the first-pass grade efficiency (the fraction that leaves on its first pass through the
 classifier within --t-limit; the coarse fraction T = 1 - passed), the cut size d50 and the
 sharpness d25/d75 (interpolated in log d between the given sizes; "undecided": still suspended in
@@ -67,13 +68,15 @@ def _sizes(text):
 
 
 def _plot(path, out, runs, geometry):
+    """Passed fraction with the anchors (like seed fig. 7) and, per size, the particles' positions
+    at the snapshot times (like seed figs. 3-6)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
 
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    fig, axes = plt.subplots(1, 1 + len(runs), figsize=(4.2 * (1 + len(runs)), 4.4))
     ax = axes[0]
     ge = out["grade_efficiency"]
     d = [r["diameter_m"] * 1e6 for r in ge]
@@ -90,20 +93,22 @@ def _plot(path, out, runs, geometry):
     ax.set_xlabel("particle diameter (um)")
     ax.set_ylabel("fraction")
     ax.legend(fontsize=7)
-    ax = axes[1]
-    for (x0, x1, z0, z1) in (geometry.box(z) for z in "GDRC"):
-        ax.plot([x0, x1, x1, x0, x0], [z0, z0, z1, z1, z0], color="0.7", lw=0.8)
-    ax.add_patch(plt.Circle(geometry.rotor_centre, geometry.rotor_radius, color="0.85"))
-    ax.add_patch(plt.Circle(geometry.outlet_centre, geometry.outlet_radius, fill=False))
-    for run, marker in zip(runs, "o^sDv<>"):
-        pos = run.snapshots[max(run.snapshots)]
-        ok = np.isfinite(pos[:, 0])
-        ax.plot(pos[ok, 0], pos[ok, 2], marker, ms=2, ls="none",
-                label=f"{run.diameter * 1e6:g} um at {max(run.snapshots):g} s")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x, depth (m)")
-    ax.set_ylabel("z (m)")
-    ax.legend(fontsize=7, loc="upper right")
+    for ax, run in zip(axes[1:], runs):
+        for (x0, x1, z0, z1) in (geometry.box(z) for z in "GDRC"):
+            ax.plot([x0, x1, x1, x0, x0], [z0, z0, z1, z1, z0], color="0.7", lw=0.8)
+        ax.add_patch(plt.Circle(geometry.rotor_centre, geometry.rotor_radius, color="0.85"))
+        ax.add_patch(plt.Circle(geometry.outlet_centre, geometry.outlet_radius, fill=False))
+        times = sorted(run.snapshots)
+        colours = plt.cm.viridis(np.linspace(0, 1, len(times)))
+        for t, c in zip(times, colours):
+            pos = run.snapshots[t]
+            ok = np.isfinite(pos[:, 0])
+            ax.plot(pos[ok, 0], pos[ok, 2], "o", ms=1.5, color=c, ls="none", label=f"{t:g} s")
+        ax.set_aspect("equal")
+        ax.set_title(f"{run.diameter * 1e6:g} um", fontsize=9)
+        ax.set_xlabel("x, depth (m)")
+        ax.set_ylabel("z (m)")
+        ax.legend(fontsize=6, loc="upper right", markerscale=3)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -146,8 +151,9 @@ def run(args):
                   air_viscosity=values["air_viscosity"], contact=args.contact, dt=values["dt"])
     t0 = time.perf_counter()
     runs = []
+    snapshots = sorted({t for t in S.SEED_SNAPSHOTS if t < values["t_end"]} | {values["t_end"]})
     seed_rows = S.size_fraction_study(flow, sizes=sizes, particles=n, seed=seed,
-                                      t_end=values["t_end"], snapshot_times=(values["t_end"],),
+                                      t_end=values["t_end"], snapshot_times=tuple(snapshots),
                                       runs=runs, **common)
     ge = S.grade_efficiency(flow, sizes=sizes, particles=n, seed=seed,
                             t_limit=values["t_limit"], **common)
