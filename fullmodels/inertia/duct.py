@@ -113,8 +113,10 @@ def diagonal_equilibrium(model, start=0.3, min_gap=0.5):
             "points": {f"{p[0]:.6f},{p[1]:.6f}": rr["c4"] for p, rr in res.items()}}
 
 
-#: (a/H, cells per side) of the duct study: σ₁/h = 0.68 at each size; period 1.5 H
-DUCT_SIZES = ((0.15, 8), (0.1, 12), (0.075, 16))
+#: (a/H, cells per side) of the duct study: σ₁/h = 1.02, 0.90, 0.85 (at 0.68 on 8/12/16 cells the
+#: weak component across the diagonal, one node plane off it, came out negative at a/H = 0.15 and
+#: 0.1: docs/inertia.md); period 1.5 H
+DUCT_SIZES = ((0.15, 12), (0.1, 16), (0.075, 20))
 
 
 def duct_equilibria(sizes=DUCT_SIZES, box=1.5):

@@ -1,4 +1,4 @@
-"""Square-duct inertial lift (pytest -m validation; 98 s at load average 2–4, 695 s at ~10):
+"""Square-duct inertial lift (pytest -m validation; 290 s at load average 2):
 equilibria of a rigid sphere at the four face centres (stable) and on the diagonals (saddles), and the
 face-centred position against the leading-order table of Hood, Lee & Roper (2015) (Hood 2017,
 Zenodo 10.5281/zenodo.833532, file HoLeal_channel_AR1_Re1_mesh8_05-14-15.mat).
@@ -37,9 +37,6 @@ def test_face_centres_are_stable(duct):
         assert d["face"]["stable"], d["face"]
 
 
-@pytest.mark.xfail(strict=True, reason="saddle found at a/H = 0.075 only: the component across the "
-                   "diagonal one node plane off it is -0.25 (a/H = 0.15) and -0.035 (0.1), +0.15 "
-                   "(0.075): docs/inertia.md")
 def test_diagonal_points_are_saddles(duct):
     """Hood, Lee & Roper (2015): the diagonal equilibria are saddles (stable along the diagonal,
     pushed off it across), at every size."""
@@ -47,14 +44,14 @@ def test_diagonal_points_are_saddles(duct):
         assert d["diagonal"]["saddle"], d["diagonal"]
 
 
-@pytest.mark.xfail(strict=True, reason="extrapolated face position 0.334 H against 0.354 H (-5.7 %, "
+@pytest.mark.xfail(strict=True, reason="extrapolated face position 0.327 H against 0.354 H (-7.6 %, "
                    "tolerance 5 %): docs/inertia.md")
 def test_face_position_small_sphere_limit(duct):
     """Face-centred equilibrium extrapolated to a → 0 against the C4 root 0.354 H, tolerance 5 %."""
     assert abs(duct["face_a_to_0"] - FACE_C4) <= TOLERANCE * FACE_C4
 
 
-@pytest.mark.xfail(strict=True, reason="0.298 / 0.286 H at a/H = 0.075 / 0.1 against 0.273 / 0.250 H: "
+@pytest.mark.xfail(strict=True, reason="0.299 / 0.290 H at a/H = 0.075 / 0.1 against 0.273 / 0.250 H: "
                    "FCM's finite-size shift of the face equilibrium is much smaller than the "
                    "rigid-sphere O(a^5) term of Hood, Lee & Roper (2015): docs/inertia.md")
 def test_face_position_at_finite_size_against_the_a5_table(duct):
