@@ -13,7 +13,8 @@ stress and the fluid stress. Here (docs/electrokinetic.md, "Soft particle"):
 4. :class:`~.elastic_disc.NeoHookeanDisc` finds the equilibrium under that load (a dead load on
    the reference circle),
 5. repeat from 1 with the new shape until the surface moves by less than ``tol`` particle radii
-   between iterations (a fixed point: the converged shape carries the traction of its own deformed
+   between iterations (or, after ``max_iter`` iterations, by less than the re-meshing noise floor,
+   max(1e-3 radii, 2 % of the displacement): counted in ``SoftState.converged``) (a fixed point: the converged shape carries the traction of its own deformed
    surface; the contraction factor is of order eps E^2 / G, so a few iterations suffice).
 
 The flow is then solved on the last mesh (the shape used there differs from the fixed point by
@@ -33,6 +34,7 @@ from .elastic_disc import DiscShape, SurfaceLoad
 from .model import solve_state
 
 MODES = 12                                # Fourier modes of the load and of the surface
+NOISE_FLOOR = 1e-3                        # radii: surface change accepted after max_iter
 
 
 @dataclass
@@ -49,6 +51,7 @@ class SoftState:
     elements: int
     deformation: float                    # Taylor D of the surface
     state: object = None                  # the :class:`~.model.State` of the last mesh
+    converged: bool = True                # False: stopped at the re-meshing noise floor
 
 
 def surface_modes(shape, modes=MODES):
@@ -138,6 +141,7 @@ def soft_state(domain_with, props, disc, centre, h, h_particle, dirichlet=None, 
     R = disc.radius
     cos, sin = surface if surface is not None else zero_surface()
     shape = None
+    converged = True
     for it in range(1, max_iter + 1):
         hole = geometry.fourier_hole(centre, R, cos, sin)
         tagged = meshing.load_or_build(domain_with(hole), h, h_particle, 4.0)
@@ -155,10 +159,19 @@ def soft_state(domain_with, props, disc, centre, h, h_particle, dirichlet=None, 
         change = float(np.abs(np.concatenate([new_cos - cos, new_sin - sin])).max()) / R
         if change < tol:
             break
+        if it == max_iter:
+            # Each iteration meshes anew, so the traction carries mesh-to-mesh noise; on a
+            # strongly deformed particle that noise alone can move the surface by a few 1e-4
+            # radii. Accept the last meshed shape when the change is within the noise floor
+            # (NOISE_FLOOR radii, or 2 % of the displacement), counted as not converged.
+            amplitude = float(np.abs(np.concatenate([new_cos, new_sin])).sum()) / R
+            if change < max(NOISE_FLOOR, 0.02 * amplitude):
+                converged = False
+                break
+            raise RuntimeError(f"soft particle shape did not converge at {tuple(centre)} in "
+                               f"{max_iter} iterations (surface change {change:.2e} radii, "
+                               f"displacement {amplitude:.2e} radii)")
         cos, sin = new_cos, new_sin
-    else:
-        raise RuntimeError(f"soft particle shape did not converge at {tuple(centre)} in "
-                           f"{max_iter} iterations (surface change {change:.2e} radii)")
     state = solve_state(tagged, props, tuple(centre), dirichlet=dirichlet, inlet_field=inlet_field,
                         far_field=far_field, include_dep=include_dep, disc=dsc, phi=phi)
     m = state.motion
@@ -167,4 +180,4 @@ def soft_state(domain_with, props, disc, centre, h, h_particle, dirichlet=None, 
                      angular_velocity=m.angular_velocity, dep=state.dep,
                      fluid_load=load_from_points(hole, fpts, ff), iterations=it,
                      elements=tagged.n_elements, deformation=shape.taylor_deformation(R),
-                     state=state)
+                     state=state, converged=converged)

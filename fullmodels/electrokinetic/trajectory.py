@@ -41,6 +41,7 @@ class Trajectory:
     surfaces: list = field(default_factory=list)        # (cos, sin) modes at each position (soft)
     shape_iterations: int = 0            # potential + elastic solves of the shape loops (soft)
     wall_contacts: int = 0               # positions held at the minimum gap from a wall
+    shape_noise_stops: int = 0           # positions whose shape stopped at the noise floor (soft)
 
 
 def channel_potential(device, phi0, h):
@@ -130,6 +131,7 @@ def particle_trajectory(device, radius, start, channel_field, props=None, h=20e-
         st = soft_state_at(device, props, disc, c, phi0, h, h_particle, include_dep, **carried)
         carried.update(surface=st.surface, fluid_load=st.fluid_load)
         out.shape_iterations += st.iterations
+        out.shape_noise_stops += not st.converged
         if record:
             out.elements.append(st.elements)
             out.deformation.append(st.deformation)
