@@ -17,7 +17,9 @@ converged shape carries the traction of its own deformed surface. Rigid motions 
 Lagrange multipliers (mean displacement and mean rotation zero), which also absorb any small
 imbalance of the load (reported as ``imbalance``).
 
-Newton's method with the exact tangent; it raises if it does not converge.
+Newton's method with the exact tangent and a backtracking line search; if it does not converge
+from the given start, the load is ramped up in ``RAMP`` steps from the undeformed disc; it raises
+if that does not converge either.
 
 Small-deformation check (tests): a pressure p2 cos 2Theta on a disc of radius a moves its surface
 radially by u_r = -(p2 a / 3G) cos 2Theta (plane-strain incompressible elasticity, Airy function
@@ -30,6 +32,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+
+RAMP = 8                                  # load steps of the fallback continuation
 
 
 @dataclass(frozen=True)
@@ -194,29 +199,49 @@ class NeoHookeanDisc:
             _, J, FinvT = kinematics(w)
             return -J * ddot(FinvT, grad(du)) * q
 
-        scale = max(np.abs(f_ext).max(), 1e-300)
         C = csr_matrix(self.rigid_rows)
-        for it in range(1, max_iter + 1):
+
+        def residual(u, p, lam, f):
             uf = self.vector.interpolate(u)
             pf = self.pressure_basis.interpolate(p)
-            r_u = asm(internal_u, self.vector, u=uf, p=pf) - f_ext + C.T @ lam
-            r_p = asm(internal_p, self.pressure_basis, u=uf)
-            r_c = C @ u
-            res = np.concatenate([r_u, r_p, r_c])
-            if np.abs(res).max() <= tol * scale and it > 1:
-                break
-            Kuu = asm(tangent_uu, self.vector, u=uf, p=pf)
-            Kpu = asm(tangent_pu, self.vector, self.pressure_basis, u=uf)
-            K = bmat([[Kuu, Kpu.T, C.T], [Kpu, None, None], [C, None, None]], format="csc")
-            dx = spsolve(K, -res)
-            if not np.all(np.isfinite(dx)):
-                raise RuntimeError("neo-Hookean disc: singular Newton system")
-            u += dx[:nu]
-            p += dx[nu:nu + n_p]
-            lam += dx[nu + n_p:]
-        else:
+            r_u = asm(internal_u, self.vector, u=uf, p=pf) - f + C.T @ lam
+            return np.concatenate([r_u, asm(internal_p, self.pressure_basis, u=uf), C @ u]), uf, pf
+
+        def newton(u, p, lam, f):
+            scale = max(np.abs(f).max(), 1e-300)
+            res, uf, pf = residual(u, p, lam, f)
+            for it in range(1, max_iter + 1):
+                Kuu = asm(tangent_uu, self.vector, u=uf, p=pf)
+                Kpu = asm(tangent_pu, self.vector, self.pressure_basis, u=uf)
+                K = bmat([[Kuu, Kpu.T, C.T], [Kpu, None, None], [C, None, None]], format="csc")
+                dx = spsolve(K, -res)
+                if not np.all(np.isfinite(dx)):
+                    raise RuntimeError("neo-Hookean disc: singular Newton system")
+                # backtracking: halve the step while it raises the residual (large strains)
+                norm0, step = np.linalg.norm(res), 1.0
+                for _ in range(8):
+                    trial = (u + step * dx[:nu], p + step * dx[nu:nu + n_p],
+                             lam + step * dx[nu + n_p:])
+                    res_t, uf_t, pf_t = residual(*trial, f)
+                    if np.all(np.isfinite(res_t)) and np.linalg.norm(res_t) < norm0:
+                        break
+                    step *= 0.5
+                (u, p, lam), res, uf, pf = trial, res_t, uf_t, pf_t
+                if np.abs(res).max() <= tol * scale:
+                    return u, p, lam, it
             raise RuntimeError(f"neo-Hookean disc: Newton did not converge in {max_iter} "
                                f"iterations (residual {np.abs(res).max() / scale:.2e} of the load)")
+
+        try:
+            u, p, lam, it = newton(u, p, lam, f_ext)
+        except RuntimeError:
+            # continuation: the load in RAMP steps from the undeformed disc, each step's
+            # solution the next one's start (a dead load on a strongly deformed disc can be
+            # out of Newton's reach from a distant guess)
+            u, p, lam, it = np.zeros(nu), np.zeros(n_p), np.zeros(3), 0
+            for k in range(1, RAMP + 1):
+                u, p, lam, n = newton(u, p, lam, f_ext * (k / RAMP))
+                it += n
         bd = np.column_stack([u[self._bx], u[self._by]])
         loc = self.vector.doflocs
         net = np.array([f_ext[self._component == 0].sum(), f_ext[self._component == 1].sum(),
