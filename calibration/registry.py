@@ -22,7 +22,8 @@ from dataclasses import dataclass, field
 PLUGINS_ENV = "PARTROM_CAMPAIGN_PLUGINS"
 BUILTIN_ENV = "PARTROM_BUILTIN_CAMPAIGNS"  # "0": do not register the physical campaigns
 # modules (in calibration: fullmodels imports nothing of ours) that register the physical campaigns
-BUILTIN_PROVIDERS = ("calibration.campaign_migration", "calibration.campaign_pumps")
+BUILTIN_PROVIDERS = ("calibration.campaign_migration", "calibration.campaign_pumps",
+                     "calibration.campaign_electrokinetic")
 
 
 class FitError(RuntimeError):

@@ -10,6 +10,9 @@ stays fast). Public API::
     rom.channel_reynolds(density, mean_velocity, height, viscosity)   # rho u H / eta
     rom.pump_flow_rate(design, width, radius, frequency, height=None, viscosity=1e-3, ...)
     rom.optimal_width(design, radius, artifact=None)
+    rom.exit_position(shear_modulus, field, r1, particle_radius, artifact=None, extrapolate=False)
+        -> SortingAnswer        # electrokinetic sorter (Zhou et al. 2016): outlet, exit, error
+    rom.separation(answers), rom.weakest_separating_field(moduli, r1, particle_radius, ...)
     rom.focusing_length_law(beta, ca, C=0.29)        # Villone (2019), eq. 15
     rom.duct_velocity(y, z)                           # square-duct Poiseuille, u/ū
     rom.load_artifact(path), rom.default_artifact(name)
@@ -23,6 +26,8 @@ _LAZY = {
     "integrate_trajectory": "migration", "focusing_quadrature": "migration",
     "SurfaceModel": "migration", "capillary_number_for_length": "migration",
     "pump_flow_rate": "pump", "optimal_width": "pump",
+    "exit_position": "electrokinetic", "separation": "electrokinetic",
+    "weakest_separating_field": "electrokinetic",
     "focusing_length_law": "laws",
     "duct_velocity": "duct",
     "load_artifact": "artifact", "default_artifact": "artifact", "Artifact": "artifact",

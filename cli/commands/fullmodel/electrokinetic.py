@@ -187,6 +187,7 @@ def run(args):
             res = {"mode": "trajectory", "t_s": tr.t, "centres_m": tr.centres,
                    "velocities_m_per_s": tr.velocities, "outlet": tr.outlet,
                    "exit_position_m": tr.exit_position_m, "positions_solved": tr.solves,
+                   "wall_contacts": tr.wall_contacts,
                    "deformation": tr.deformation or [0.0] * len(tr.t),
                    "surfaces": tr.surfaces or None}
             phi0 = tr.phi0
