@@ -89,4 +89,3 @@ def test_refit_refuses_a_plan_without_all_its_records(tmp_path):
     with pytest.raises(registry.FitError, match="3 of the 420 points of plan 'default' have no "
                                                 "record"):
         registry.refit("migration", "default", out)
-
