@@ -14,8 +14,12 @@ load is a dead load on the reference circle, given as the force per unit referen
 g(Theta) in a truncated Fourier series (:class:`SurfaceLoad`); the coupling loop in
 :mod:`.soft_particle` re-evaluates it on the deformed shape until the shape stops changing, so the
 converged shape carries the traction of its own deformed surface. Rigid motions are removed by
-Lagrange multipliers (mean displacement and mean rotation zero), which also absorb any small
-imbalance of the load (reported as ``imbalance``).
+Lagrange multipliers (mean displacement and mean rotation zero). The particle is force- and
+torque-free, so its surface load is self-equilibrated; what a sampled traction carries as net
+force and torque is a discretisation residue (the pointwise Maxwell traction against the
+residual-form DEP force, the lagged fluid traction), and it is removed before the solve
+(``balanced``; reported as ``imbalance``): a dead net force or couple on a free body has no
+equilibrium under finite rotations, and Newton stalled on one (a campaign point, G = 16 Pa).
 
 Newton's method with the exact tangent and a backtracking line search; if it does not converge
 from the given start, the load is ramped up in ``RAMP`` steps from the undeformed disc; it raises
@@ -71,6 +75,20 @@ class SurfaceLoad:
     def net_force(self):
         return 2.0 * np.pi * self.cos[0]
 
+    def torque(self, radius):
+        """Net torque about the centre of the load applied on the circle of ``radius``."""
+        return float(radius * np.pi * (self.cos[1][1] - self.sin[1][0]))
+
+    def balanced(self, radius):
+        """The load without its net force (mode 0) and net torque (a uniform tangential
+        traction, the only part of mode 1 with a moment about the centre)."""
+        cos, sin = self.cos.copy(), self.sin.copy()
+        tau = self.torque(radius) / (2.0 * np.pi * radius)    # tangential force per radian
+        cos[0] = 0.0
+        cos[1][1] -= tau
+        sin[1][0] += tau
+        return SurfaceLoad(cos, sin)
+
 
 @dataclass
 class DiscShape:
@@ -82,8 +100,7 @@ class DiscShape:
     theta: np.ndarray                      # reference angles of the boundary nodes (sorted)
     boundary_displacement: np.ndarray      # (n, 2) at those angles
     newton_iterations: int
-    imbalance: np.ndarray                  # net force (x, y) and torque of the load, taken up
-                                           # by the rigid-motion multipliers
+    imbalance: np.ndarray                  # net force (x, y) and torque removed from the load
 
     def taylor_deformation(self, radius):
         """D = (L - B)/(L + B) of the boundary, with L, B the largest and smallest diameters
@@ -156,14 +173,22 @@ class NeoHookeanDisc:
 
         G = self.shear_modulus
         R = self.radius
+        imbalance = np.array([*load.net_force, load.torque(R)])
+        given = load
+        load = load.balanced(R)
 
-        @LinearForm
-        def external(v, w):
-            theta = np.arctan2(w.x[1], w.x[0])
-            g = load(theta)                           # (..., 2) force per radian
-            return (g[..., 0] * v[0] + g[..., 1] * v[1]) / R   # dS = R dTheta
+        def _nodal(surface_load):
+            @LinearForm
+            def external(v, w):
+                theta = np.arctan2(w.x[1], w.x[0])
+                g = surface_load(theta)                   # (..., 2) force per radian
+                return (g[..., 0] * v[0] + g[..., 1] * v[1]) / R   # dS = R dTheta
 
-        f_ext = asm(external, self.boundary)
+            return asm(external, self.boundary)
+
+        f_ext = _nodal(load)
+        # a balanced load may (nearly) vanish: judge the residual against the given load then
+        floor = max(1e-6 * np.abs(_nodal(given)).max(), 1e-12 * G * R)
         nu, n_p = self.vector.N, self.pressure_basis.N
         u = np.zeros(nu) if initial is None else initial.displacement.copy()
         p = np.zeros(n_p) if initial is None else initial.pressure.copy()
@@ -208,7 +233,7 @@ class NeoHookeanDisc:
             return np.concatenate([r_u, asm(internal_p, self.pressure_basis, u=uf), C @ u]), uf, pf
 
         def newton(u, p, lam, f):
-            scale = max(np.abs(f).max(), 1e-300)
+            scale = max(np.abs(f).max(), floor)
             res, uf, pf = residual(u, p, lam, f)
             for it in range(1, max_iter + 1):
                 Kuu = asm(tangent_uu, self.vector, u=uf, p=pf)
@@ -232,18 +257,19 @@ class NeoHookeanDisc:
             raise RuntimeError(f"neo-Hookean disc: Newton did not converge in {max_iter} "
                                f"iterations (residual {np.abs(res).max() / scale:.2e} of the load)")
 
-        try:
-            u, p, lam, it = newton(u, p, lam, f_ext)
-        except RuntimeError:
-            # continuation: the load in RAMP steps from the undeformed disc, each step's
-            # solution the next one's start (a dead load on a strongly deformed disc can be
-            # out of Newton's reach from a distant guess)
+        if np.abs(f_ext).max() <= 1e-9 * np.abs(_nodal(given)).max():
+            # nothing but a net force and torque: the free disc stays undeformed
             u, p, lam, it = np.zeros(nu), np.zeros(n_p), np.zeros(3), 0
-            for k in range(1, RAMP + 1):
-                u, p, lam, n = newton(u, p, lam, f_ext * (k / RAMP))
-                it += n
+        else:
+            try:
+                u, p, lam, it = newton(u, p, lam, f_ext)
+            except RuntimeError:
+                # continuation: the load in RAMP steps from the undeformed disc, each step's
+                # solution the next one's start (a dead load on a strongly deformed disc can be
+                # out of Newton's reach from a distant guess)
+                u, p, lam, it = np.zeros(nu), np.zeros(n_p), np.zeros(3), 0
+                for k in range(1, RAMP + 1):
+                    u, p, lam, n = newton(u, p, lam, f_ext * (k / RAMP))
+                    it += n
         bd = np.column_stack([u[self._bx], u[self._by]])
-        loc = self.vector.doflocs
-        net = np.array([f_ext[self._component == 0].sum(), f_ext[self._component == 1].sum(),
-                        np.sum(np.where(self._component == 0, -loc[1], loc[0]) * f_ext)])
-        return DiscShape(u, p, self._theta.copy(), bd, it, net)
+        return DiscShape(u, p, self._theta.copy(), bd, it, imbalance)

@@ -60,16 +60,26 @@ def test_incompressibility_keeps_the_area_at_large_strain():
     assert shape.taylor_deformation(RADIUS) == pytest.approx(p2 / (3 * G), rel=0.05)
 
 
-def test_rigid_motions_are_removed_and_a_net_force_is_reported():
+def test_net_force_and_torque_are_removed_and_reported():
+    """A uniform push and a uniform tangential traction carry only a net force and a torque: the
+    balanced load is zero, the disc stays undeformed, and the imbalance is reported."""
     th = np.linspace(0.0, 2 * np.pi, 360, endpoint=False)
-    push = np.tile([1e-9 * 2 * np.pi / 360, 0.0], (360, 1))      # a uniform, unbalanced load
+    w = 2 * np.pi / 360
+    push = np.tile([1e-9 * w, 0.0], (360, 1))
+    twist = 2e-9 * w * np.column_stack([-np.sin(th), np.cos(th)])
     disc = NeoHookeanDisc(RADIUS, G)
-    shape = disc.solve(SurfaceLoad.from_point_forces(th, push, 4))
+    load = SurfaceLoad.from_point_forces(th, push + twist, 4)
+    shape = disc.solve(load)
     assert shape.imbalance[0] == pytest.approx(2 * np.pi * 1e-9, rel=1e-9)
-    assert abs(shape.imbalance[1]) < 1e-20 and abs(shape.imbalance[2]) < 1e-25
-    # the mean displacement and mean rotation over the disc's area vanish (the multipliers)
-    moments = disc.rigid_rows @ shape.displacement
-    assert np.abs(moments).max() < 1e-9 * np.abs(shape.displacement).max() * np.pi * RADIUS**2
+    assert abs(shape.imbalance[1]) < 1e-20
+    assert shape.imbalance[2] == pytest.approx(2 * np.pi * 2e-9 * RADIUS, rel=1e-9)
+    assert np.abs(shape.displacement).max() < 1e-12 * RADIUS
+    # a cos 2 Theta pressure keeps its deformation when a net force rides on it
+    base = disc.solve(cos2_pressure_load(0.2))
+    extra = SurfaceLoad.from_point_forces(th, push, 12)
+    both = disc.solve(SurfaceLoad(cos2_pressure_load(0.2).cos + extra.cos,
+                                  cos2_pressure_load(0.2).sin + extra.sin))
+    assert np.allclose(both.boundary_displacement, base.boundary_displacement, atol=1e-15)
 
 
 def test_bad_material_is_refused():
