@@ -20,8 +20,9 @@ from ..model_spec import ModelSpec
 
 # Version of the model's results (part of every campaign record's key); bump it when results
 # change (docs/migration.md, "Model version", the project's rule). 0.2.0: the neo-Hookean particle;
-# 0.2.1: the elastic load is balanced (its discretisation residue of net force and torque removed).
-MODEL_VERSION = "electrokinetic-0.2.1"
+# 0.2.1: the elastic load is balanced (its discretisation residue of net force and torque removed);
+# 0.2.2: paths end 100 um before the outlet plane (trajectory.STOP_BEFORE_OUTLET), not 2 r_p.
+MODEL_VERSION = "electrokinetic-0.2.2"
 DEFAULTS = {"start_x": -160e-6, "start_y": 20e-6, "step": 10e-6, "mesh": 25e-6}
 
 OUTPUTS = {

@@ -95,13 +95,17 @@ def _device_domain(device, hole, centre):
 
 
 MIN_GAP = 0.1                            # least wall gap, in particle radii (hard contact)
+# The path ends this far before the outlet plane, 300 um into the divided outlet channels, where
+# the flow is uniform and the particle no longer moves across; nearer, a small particle's last
+# step could reach the open end, and the mesh between them degrades.
+STOP_BEFORE_OUTLET = 100e-6
 
 
 def particle_trajectory(device, radius, start, channel_field, props=None, h=20e-6,
                         h_particle=None, step=10e-6, max_steps=200, include_dep=True, stop_x=None,
                         shear_modulus=None, progress=None, min_gap=MIN_GAP):
-    """Integrate the path from ``start`` until the centre passes ``stop_x`` (default: two radii
-    before the outlet plane). ``shear_modulus`` (Pa) makes the particle a neo-Hookean disc; None
+    """Integrate the path from ``start`` until the centre passes ``stop_x`` (default:
+    :data:`STOP_BEFORE_OUTLET` before the outlet plane). ``shear_modulus`` (Pa) makes the particle a neo-Hookean disc; None
     keeps it rigid. The outlet is the side of the divider's centre line the particle is on there;
     the exit position is measured from the outlet floor. ``progress(x)`` is called at every
     position (for a progress bar).
@@ -116,7 +120,7 @@ def particle_trajectory(device, radius, start, channel_field, props=None, h=20e-
 
     props = props or Electrokinetics()
     h_particle = h_particle or radius / 10.0
-    stop_x = device.x_outlet - 2.0 * radius if stop_x is None else stop_x
+    stop_x = device.x_outlet - STOP_BEFORE_OUTLET if stop_x is None else stop_x
     phi0 = inlet_potential(device, channel_field, h)
     out = Trajectory(phi0=float(phi0), shear_modulus=shear_modulus)
     disc = None if shear_modulus is None else NeoHookeanDisc(radius, shear_modulus)
