@@ -11,9 +11,11 @@ docs/electrokinetic.md) over the dimensionless groups
 
 with r1 + r2 = 180 um, w = 200 um, the particle starting one gap d_p = 10 um above the lower wall
 100 um upstream of the hump's foot. The output is exit / w, the centre's height above the lower
-outlet wall at the outlet plane (it crosses the dividing line, so errors are absolute). The
-predictive standard deviation (latent variance plus the fitted noise of the full model's own
-mesh and step scatter) is the answer's uncertainty. The outlet follows from the exit position
+outlet wall where the path ends, 100 um before the outlet plane (it crosses the dividing line,
+so errors are absolute). The answer's uncertainty combines the GP's predictive standard deviation
+(latent variance plus the fitted noise of the full model's own mesh and step scatter) with the
+fit's leave-one-out RMS error, sqrt(sd^2 + loo_rms^2): with few points in four dimensions the
+GP's own variance was overconfident at fresh points (docs/electrokinetic.md, "Surrogate"). The outlet follows from the exit position
 and the dividing line, (w + r2 - r1)/2 above the outlet floor.
 """
 from collections import namedtuple
@@ -76,8 +78,8 @@ def exit_position(shear_modulus, field, r1, particle_radius, artifact=None, extr
     mean, std = predict(art, features(art, shear_modulus, field, r1, particle_radius))
     y = float(mean[0]) * WIDTH
     line = dividing_line(r1)
-    return SortingAnswer(float(shear_modulus), "upper" if y > line else "lower", y,
-                         float(std[0]) * WIDTH, line)
+    sigma = float(np.hypot(std[0] * WIDTH, art.fit_errors.get("exit_loo_rms_m", 0.0)))
+    return SortingAnswer(float(shear_modulus), "upper" if y > line else "lower", y, sigma, line)
 
 
 def separation(answers):

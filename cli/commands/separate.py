@@ -10,7 +10,8 @@ The converging-expanding sorter of Zhou et al. (2016) as inferred in docs/electr
 (inlet width 200 um, a hump of quarter-circles r1 rising and r2 falling on the lower wall with
 r1 + r2 = 180 um, two equal outlets), zeta_w = -60 mV, zeta_p = 20 mV, eps = 7.08e-10 F/m. Each
 particle (an incompressible neo-Hookean disc of shear modulus G) starts 10 um above the lower
-wall. The exit position is the centre's height above the lower outlet wall at the outlet plane;
+wall. The exit position is the centre's height above the lower outlet wall 100 um before the
+outlet plane (the flow is uniform there);
 the particle leaves through the upper outlet when it is above the dividing line
 (w + r2 - r1)/2. Two or more moduli are separated when the softest and the stiffest leave
 through different outlets; the margin is the smallest distance of an exit from the dividing

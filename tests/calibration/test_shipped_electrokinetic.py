@@ -13,8 +13,6 @@ pytestmark = pytest.mark.skipif(not gmsh_available(), reason="gmsh (optional ext
 
 
 @pytest.mark.validation
-@pytest.mark.xfail(strict=True, reason="no electrokinetic surrogate ships yet: one point of the "
-                                       "default plan fails in the full model (docs/electrokinetic.md)")
 def test_surrogate_matches_fresh_full_model_runs():
     from calibration import registry
     from rom.artifact import default_artifact

@@ -89,3 +89,29 @@ def test_refit_refuses_a_plan_without_all_its_records(tmp_path):
     with pytest.raises(registry.FitError, match="3 of the 420 points of plan 'default' have no "
                                                 "record"):
         registry.refit("migration", "default", out)
+
+
+def test_shipped_electrokinetic_artifact_is_the_refit_of_its_kept_records(tmp_path):
+    """`partrom calibrate electrokinetic --plan default --refit` of campaigns/electrokinetic-default
+    gives the shipped surrogate back: the same training inputs and, at the seed's fig. 4 pair and
+    between them, the same exit position and uncertainty to 1e-3 um (the GP's hyper-parameters
+    come from a seeded optimiser, so machines agree to round-off, not bytes)."""
+    from rom.artifact import load_artifact
+    from rom.electrokinetic import exit_position
+
+    kept = REPO / "campaigns" / "electrokinetic-default"
+    out = tmp_path / "ek"
+    shutil.copytree(kept, out)
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+           "PYTHONPATH": os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")])}
+    p = subprocess.run([sys.executable, "-m", "cli.main", "calibrate", "electrokinetic", "--plan",
+                        "default", "--out", str(out), "--refit", "--json"], cwd=REPO, env=env,
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    new = load_artifact(json.loads(p.stdout)["artifact"])
+    old = load_artifact(SHIPPED / "electrokinetic.json")
+    np.testing.assert_allclose(new.arrays["train_x"], old.arrays["train_x"], rtol=0, atol=1e-12)
+    for q in [(20.0, 30e3, 60e-6, 10e-6), (200.0, 30e3, 60e-6, 10e-6), (70.7, 30e3, 60e-6, 10e-6)]:
+        a, b = exit_position(*q, artifact=new), exit_position(*q, artifact=old)
+        assert abs(a.exit_position_m - b.exit_position_m) < 1e-9, q
+        assert abs(a.uncertainty_m - b.uncertainty_m) < 1e-9, q

@@ -105,11 +105,35 @@ def test_query_path_imports_no_solver_or_learner(artifact):
 
 
 
-def test_without_a_shipped_artifact_it_says_how_to_make_one(tmp_path):
-    """No surrogate ships yet (docs/electrokinetic.md, "Surrogate"): exit 1, one line."""
+
+def test_without_an_artifact_it_says_how_to_make_one(tmp_path):
+    """An emptied artifact folder: exit 1, one line naming the command that makes one."""
     env = dict(os.environ, OMP_NUM_THREADS="1", PARTROM_ARTIFACT_DIR=str(tmp_path))
     r = subprocess.run([sys.executable, "-m", "cli.main", "separate", "--shear-modulus", "20Pa",
                         "--field", "30kV/m", "--json"], capture_output=True, text=True, cwd=ROOT,
                        env=env, timeout=120)
     assert r.returncode == 1, r.stderr
     assert "partrom calibrate electrokinetic" in json.loads(r.stdout)["error"]
+
+
+def test_shipped_artifact_answers_the_seed_pair_like_its_full_model_records():
+    """The shipped surrogate at the seed's fig. 4 pair (two of its training points): outlets and
+    exit positions as the kept full-model records, within 2 of its stated uncertainties."""
+    from rom.electrokinetic import exit_position
+
+    r = _run("--shear-modulus", "20Pa,200Pa", "--field", "30kV/m", "--r1", "60um", "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    recs = {}
+    for f in (ROOT / "campaigns" / "electrokinetic-default" / "records").glob("*.json"):
+        d = json.loads(f.read_text())
+        p = d["params"]
+        if p["field"] == 30e3 and p["r1"] == 60e-6 and p["particle_radius"] == 10e-6:
+            recs[p["shear_modulus"]] = d["outputs"]
+    assert set(recs) == {20.0, 200.0}
+    for p in out["particles"]:
+        rec = recs[p["shear_modulus_Pa"]]
+        assert p["outlet"] == rec["outlet"]
+        assert abs(p["exit_position_m"] - rec["exit_position_m"]) <= 2 * p["uncertainty_m"]
+        assert exit_position(p["shear_modulus_Pa"], 30e3, 60e-6, 10e-6).exit_position_m == \
+            pytest.approx(p["exit_position_m"], rel=1e-12)

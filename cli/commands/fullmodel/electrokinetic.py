@@ -39,7 +39,7 @@ def add_args(p):
     p.add_argument("--start-y", default="20um",
                    help="trajectory start y (default 20um: a 10 um gap to the lower wall)")
     p.add_argument("--stop-x", help="trajectory end x, where outlet and exit position are read "
-                        "(default: two radii before the outlet plane)")
+                        "(default: 100um before the outlet plane)")
     p.add_argument("--step", default="10um", help="trajectory step length (default 10um)")
     p.add_argument("--mesh", default="25um", help="element size away from the particle (default 25um)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
