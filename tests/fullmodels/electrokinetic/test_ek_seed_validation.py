@@ -43,7 +43,7 @@ def test_softer_particle_exits_nearer_the_wall_it_started_from(pair):
 
 @pytest.mark.validation
 @pytest.mark.xfail(strict=True, reason="both particles leave through the lower outlet on our inferred "
-                                       "layout (exit 65.7 and 68.6 um above the floor, divider at "
+                                       "layout (exit 65.7 and 68.5 um above the floor, divider at "
                                        "130 um; docs/electrokinetic.md); the paper's stiff one, the upper")
 def test_stiff_particle_leaves_through_the_upper_outlet(pair):
     # after the throat the paper's stiff particle moves up (fig. 6b, v > 0)
