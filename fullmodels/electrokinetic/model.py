@@ -46,11 +46,14 @@ def solve_state(tagged, props, centre, dirichlet=None, inlet_field=None, far_fie
     phi = 0 on "outlet". ``far_field`` makes the ends Dirichlet for the velocity, carrying the
     undisturbed electro-osmotic plug u = eps zeta_w grad phi / mu (infinitely long channel, no net
     disturbance flux); otherwise the ends are traction-free (Zhou et al. 2016, eq. 8).
+    ``disc`` and ``phi`` reuse a discretisation of ``tagged`` and its potential when the caller
+    has them already (the soft particle's shape loop).
     """
-    disc = Discretisation(tagged, axisymmetric=tagged.domain.axisymmetric)
-    if inlet_field is not None:
+    if disc is None:
+        disc = Discretisation(tagged, axisymmetric=tagged.domain.axisymmetric)
+    if phi is None and inlet_field is not None:
         phi = potential.solve_potential(disc, {"outlet": 0.0}, {"inlet": inlet_field})
-    else:
+    elif phi is None:
         phi = potential.solve_potential(disc, dirichlet)
     grad_phi = flow.projected_gradient(disc, phi)
     ends = [t for t in tagged.boundaries if t.startswith(("inlet", "outlet"))]
