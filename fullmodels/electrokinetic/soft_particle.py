@@ -43,15 +43,27 @@ class SoftState:
 
     shape: DiscShape
     surface: tuple                        # (cos, sin) coefficients (M + 1, 2) of the displacement
-    velocity: np.ndarray
-    angular_velocity: float
-    dep: np.ndarray
+    state: object                         # the :class:`~.model.State` on the last mesh
     fluid_load: SurfaceLoad               # the fluid's traction here (lagged into the next load)
     iterations: int
-    elements: int
     deformation: float                    # Taylor D of the surface
-    state: object = None                  # the :class:`~.model.State` of the last mesh
     converged: bool = True                # False: stopped at the re-meshing noise floor
+
+    @property
+    def velocity(self):
+        return self.state.motion.velocity
+
+    @property
+    def angular_velocity(self):
+        return self.state.motion.angular_velocity
+
+    @property
+    def dep(self):
+        return self.state.dep
+
+    @property
+    def elements(self):
+        return self.state.disc.tagged.n_elements
 
 
 def surface_modes(shape, modes=MODES):
@@ -174,10 +186,7 @@ def soft_state(domain_with, props, disc, centre, h, h_particle, dirichlet=None, 
         cos, sin = new_cos, new_sin
     state = solve_state(tagged, props, tuple(centre), dirichlet=dirichlet, inlet_field=inlet_field,
                         far_field=far_field, include_dep=include_dep, disc=dsc, phi=phi)
-    m = state.motion
-    fpts, ff = fluid_point_forces(state.disc, m, props.viscosity)
-    return SoftState(shape=shape, surface=(cos, sin), velocity=m.velocity,
-                     angular_velocity=m.angular_velocity, dep=state.dep,
+    fpts, ff = fluid_point_forces(state.disc, state.motion, props.viscosity)
+    return SoftState(shape=shape, surface=(cos, sin), state=state,
                      fluid_load=load_from_points(hole, fpts, ff), iterations=it,
-                     elements=tagged.n_elements, deformation=shape.taylor_deformation(R),
-                     state=state, converged=converged)
+                     deformation=shape.taylor_deformation(R), converged=converged)

@@ -143,7 +143,7 @@ def particle_trajectory(device, radius, start, channel_field, props=None, h=20e-
         return st.velocity
 
     def clear(c):
-        reach = radius * (1.0 + (max(out.deformation[-1:], default=0.0)))
+        reach = radius * (1.0 + (out.deformation[-1] if out.deformation else 0.0))
         c, moved = device.keep_clear(c, reach, min_gap * radius)
         out.wall_contacts += moved
         return c
