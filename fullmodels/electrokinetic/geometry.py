@@ -208,16 +208,19 @@ class Domain:
     def normals(self, tag, points):
         """Outward (out of the fluid) unit normals at boundary ``points`` lying on the segments of
         ``tag`` (each point takes the normal of its nearest segment)."""
-        segs = self.segments(tag)
-        points = np.asarray(points, float)
-        dist = np.stack([s.distance(points) for s in segs])
-        nearest = np.argmin(dist, axis=0)
-        out = np.empty_like(points)
-        for k, s in enumerate(segs):
-            sel = nearest == k
-            if sel.any():
-                out[sel] = s.normal(points[sel])
-        return out
+        return on_nearest_segment(self.segments(tag), points, "normal", np.empty((len(points), 2)))
+
+
+def on_nearest_segment(segments, points, method, out):
+    """``out`` filled, point by point, with ``segment.<method>(points)`` of each point's nearest
+    segment (e.g. the normal, or a curve parameter)."""
+    points = np.asarray(points, float)
+    nearest = np.argmin(np.stack([s.distance(points) for s in segments]), axis=0)
+    for k, s in enumerate(segments):
+        sel = nearest == k
+        if sel.any():
+            out[sel] = getattr(s, method)(points[sel])
+    return out
 
 
 def circle_hole(centre, radius, tag="particle"):

@@ -127,14 +127,7 @@ def _flatten(fb, traction):
 def load_from_points(hole, points, forces, modes=MODES):
     """:class:`SurfaceLoad` of point forces on the deformed surface ``hole`` (its pieces give each
     point's reference angle)."""
-    theta = np.empty(len(points))
-    # each point belongs to the piece it is nearest to
-    dist = np.stack([seg.distance(points) for seg in hole])
-    nearest = np.argmin(dist, axis=0)
-    for k, seg in enumerate(hole):
-        sel = nearest == k
-        if sel.any():
-            theta[sel] = seg.parameter(points[sel])
+    theta = geometry.on_nearest_segment(hole, points, "parameter", np.empty(len(points)))
     return SurfaceLoad.from_point_forces(np.mod(theta, 2 * np.pi), forces, modes)
 
 
