@@ -12,17 +12,15 @@ in metres: the exit position crosses the dividing line, so errors are absolute, 
 """
 import numpy as np
 
-from rom.electrokinetic import KIND, WIDTH
+from rom.electrokinetic import KIND, WIDTH, gp_predict, groups
 
 FEATURES = ("ln_maxwell_over_modulus", "dep_over_electrophoresis", "r1_over_w", "rp_over_w")
 
 
 def feature_rows(params, constants):
     """Rows of the dimensionless groups for SI parameter dicts (the campaign's points)."""
-    eps, dz = constants["permittivity"], constants["zeta_particle"] - constants["zeta_wall"]
-    return np.array([[np.log(eps * p["field"] ** 2 / p["shear_modulus"]),
-                      p["field"] * p["particle_radius"] / dz, p["r1"] / WIDTH,
-                      p["particle_radius"] / WIDTH] for p in params], dtype=float)
+    return np.array([groups(constants, p["shear_modulus"], p["field"], p["r1"],
+                            p["particle_radius"]) for p in params], dtype=float)
 
 
 class ExitPositionFit:
@@ -69,9 +67,8 @@ class ExitPositionFit:
 
     def predict(self, x):
         u = (np.atleast_2d(x) - self.lo_) / (self.hi_ - self.lo_)
-        d2 = (((u[:, None, :] - self.train_x_[None]) / self.length_scales_) ** 2).sum(-1)
-        k = self.amplitude_ * np.exp(-0.5 * d2)
-        return self.y_mean_ + self.y_std_ * (k @ self.alpha_)
+        return gp_predict(u, self.train_x_, self.length_scales_, self.amplitude_, self.alpha_,
+                          self.y_mean_, self.y_std_)[0]
 
 
 def fit_campaign(records, out, spec, **hyper):

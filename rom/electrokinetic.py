@@ -45,28 +45,42 @@ def dividing_line(r1, width=WIDTH, hump_sum=HUMP_SUM):
     return 0.5 * (width + r2 - r1)
 
 
-def features(artifact, shear_modulus, field, r1, particle_radius):
-    """The dimensionless groups x1..x4 (module docstring) with the artifact's constants."""
-    p = artifact.params
-    ca = p["permittivity"] * field**2 / shear_modulus
-    lam = field * particle_radius / (p["zeta_particle"] - p["zeta_wall"])
+def groups(constants, shear_modulus, field, r1, particle_radius):
+    """The dimensionless groups x1..x4 (module docstring); ``constants`` holds the permittivity
+    and the zeta potentials (an artifact's params, or the campaign's)."""
+    ca = constants["permittivity"] * field**2 / shear_modulus
+    lam = field * particle_radius / (constants["zeta_particle"] - constants["zeta_wall"])
     return np.array([np.log(ca), lam, r1 / WIDTH, particle_radius / WIDTH], dtype=float)
+
+
+def features(artifact, shear_modulus, field, r1, particle_radius):
+    """The dimensionless groups x1..x4 with the artifact's constants."""
+    return groups(artifact.params, shear_modulus, field, r1, particle_radius)
+
+
+def gp_predict(u, train_x, length_scales, amplitude, alpha, y_mean, y_std, cholesky=None,
+               noise=0.0):
+    """Mean of a constant x anisotropic-RBF Gaussian process at unit-box rows ``u`` (n, d), and
+    with the Cholesky factor of its training kernel also the predictive standard deviation
+    (latent variance plus ``noise``; Rasmussen & Williams 2006, eqs. 2.25-2.26)."""
+    d2 = (((np.atleast_2d(u)[:, None, :] - train_x[None, :, :]) / length_scales) ** 2).sum(-1)
+    k = amplitude * np.exp(-0.5 * d2)
+    mean = y_mean + y_std * (k @ alpha)
+    if cholesky is None:
+        return mean, None
+    v = np.linalg.solve(cholesky, k.T)                 # triangular; n is small
+    var = np.clip(amplitude - (v * v).sum(0), 0.0, None) + noise
+    return mean, y_std * np.sqrt(var)
 
 
 def predict(artifact, x):
     """GP mean and predictive standard deviation of exit / w at feature rows ``x`` (n, 4)."""
     p = artifact.params
     lo, hi = np.asarray(p["feature_lo"]), np.asarray(p["feature_hi"])
-    u = (np.atleast_2d(x) - lo) / (hi - lo)
-    X = artifact.arrays["train_x"]
-    ell = np.asarray(p["length_scales"], float)
-    d2 = (((u[:, None, :] - X[None, :, :]) / ell) ** 2).sum(-1)
-    k = p["amplitude"] * np.exp(-0.5 * d2)
-    mean = p["y_mean"] + p["y_std"] * (k @ artifact.arrays["alpha"])
-    L = artifact.arrays["cholesky"]
-    v = np.linalg.solve(L, k.T)                        # triangular; n is small
-    var = np.clip(p["amplitude"] - (v * v).sum(0), 0.0, None) + p["noise"]
-    return mean, p["y_std"] * np.sqrt(var)
+    return gp_predict((np.atleast_2d(x) - lo) / (hi - lo), artifact.arrays["train_x"],
+                      np.asarray(p["length_scales"], float), p["amplitude"],
+                      artifact.arrays["alpha"], p["y_mean"], p["y_std"],
+                      artifact.arrays["cholesky"], p["noise"])
 
 
 def exit_position(shear_modulus, field, r1, particle_radius, artifact=None, extrapolate=False):
