@@ -1,4 +1,5 @@
-"""Writers for tracking results: trajectories (CSV, NPZ, legacy-VTK polydata), summaries (JSON), plot."""
+"""Writers for tracking results: trajectories (CSV, NPZ, VTK polydata: legacy or XML .vtp),
+summaries (JSON), plot."""
 from __future__ import annotations
 
 import json
@@ -75,11 +76,9 @@ def write_npz(res, path):
     return _atomic_write(path, lambda f: np.savez(f, **arrays), mode="wb")
 
 
-def write_vtk(res, path, surfaces=()):
-    """Legacy VTK POLYDATA: one polyline per particle over its recorded (finite) positions, with
-    point data ``time``, ``particle`` and ``velocity`` (ParaView, meshio); ``surfaces``: walls to
-    draw beside them, ``(name, triangles (nt, 3, 3))`` each, as triangles whose points have
-    ``particle`` = -1 - the surface's index (time -1, velocity 0)."""
+def _polydata(res, surfaces):
+    """Points, point data and cells of the trajectories and walls: ``(P, V, time, particle,
+    lines, polys)``, shared by the legacy and the XML writer."""
     nrec, n, _ = res.positions.shape
     pts, tt, pp, vv, lines = [], [], [], [], []
     start = 0
@@ -105,7 +104,21 @@ def write_vtk(res, path, surfaces=()):
         start += len(T)
     P = np.concatenate(pts) if pts else np.zeros((0, 3))
     V = np.concatenate(vv) if vv else np.zeros((0, 3))
+    time = np.concatenate(tt) if tt else np.zeros(0)
+    particle = np.concatenate(pp).astype(np.int64) if pp else np.zeros(0, np.int64)
     polys = np.concatenate(tris) if tris else np.zeros((0, 3), int)
+    return P, V, time, particle, lines, polys
+
+
+def write_vtk(res, path, surfaces=()):
+    """One polyline per particle over its recorded (finite) positions, with point data ``time``,
+    ``particle`` and ``velocity``; ``surfaces``: walls to draw beside them, ``(name, triangles
+    (nt, 3, 3))`` each, as triangles whose points have ``particle`` = -1 - the surface's index
+    (time -1, velocity 0). A path ending in ``.vtp`` gets VTK's XML PolyData (ASCII), any other
+    legacy VTK POLYDATA; ParaView opens both, meshio reads the legacy one."""
+    P, V, time, particle, lines, polys = _polydata(res, surfaces)
+    if Path(path).suffix.lower() == ".vtp":
+        return _atomic_write(path, lambda f: _write_vtp(f, P, V, time, particle, lines, polys))
 
     def w(f):
         f.write("# vtk DataFile Version 3.0\npartrom trajectories\nASCII\nDATASET POLYDATA\n")
@@ -119,12 +132,46 @@ def write_vtk(res, path, surfaces=()):
             f.write(f"POLYGONS {len(polys)} {4 * len(polys)}\n")
             np.savetxt(f, np.column_stack([np.full(len(polys), 3), polys]), fmt="%d")
         f.write(f"POINT_DATA {len(P)}\nSCALARS time double 1\nLOOKUP_TABLE default\n")
-        np.savetxt(f, np.concatenate(tt) if tt else np.zeros(0), fmt="%.9g")
+        np.savetxt(f, time, fmt="%.9g")
         f.write("SCALARS particle int 1\nLOOKUP_TABLE default\n")
-        np.savetxt(f, np.concatenate(pp) if pp else np.zeros(0), fmt="%d")
+        np.savetxt(f, particle, fmt="%d")
         f.write("VECTORS velocity double\n")
         np.savetxt(f, V, fmt="%.9g")
     return _atomic_write(path, w)
+
+
+def _write_vtp(f, P, V, time, particle, lines, polys):
+    """VTK XML PolyData, ASCII (Kitware, "VTK File Formats", XML PolyData: Points, PointData,
+    Lines and Polys each as connectivity + offsets). Written here because meshio has no PolyData
+    writer for polylines and the vtk wheel is far too big a dependency for one file format."""
+    def array(name, values, typ, comps=1, fmt="%.9g"):
+        f.write(f'<DataArray type="{typ}" Name="{name}" NumberOfComponents="{comps}" '
+                'format="ascii">\n')
+        np.savetxt(f, np.asarray(values).reshape(-1, comps) if comps > 1
+                   else np.asarray(values).reshape(-1), fmt=fmt)
+        f.write("</DataArray>\n")
+
+    def cells(tag, conn, offsets):
+        f.write(f"<{tag}>\n")
+        array("connectivity", conn, "Int64", fmt="%d")
+        array("offsets", offsets, "Int64", fmt="%d")
+        f.write(f"</{tag}>\n")
+
+    f.write('<?xml version="1.0"?>\n<VTKFile type="PolyData" version="0.1" '
+            'byte_order="LittleEndian">\n<PolyData>\n')
+    f.write(f'<Piece NumberOfPoints="{len(P)}" NumberOfVerts="0" NumberOfLines="{len(lines)}" '
+            f'NumberOfStrips="0" NumberOfPolys="{len(polys)}">\n')
+    f.write('<PointData Scalars="time" Vectors="velocity">\n')
+    array("time", time, "Float64")
+    array("particle", particle, "Int64", fmt="%d")
+    array("velocity", V, "Float64", comps=3)
+    f.write("</PointData>\n<Points>\n")
+    array("Points", P, "Float64", comps=3)
+    f.write("</Points>\n")
+    line_conn = np.concatenate(lines) if lines else np.zeros(0, int)
+    cells("Lines", line_conn, np.cumsum([len(ln) for ln in lines], dtype=np.int64))
+    cells("Polys", polys.reshape(-1), 3 * np.arange(1, len(polys) + 1))
+    f.write("</Piece>\n</PolyData>\n</VTKFile>\n")
 
 
 def write_summary(res, path, extra=None):
