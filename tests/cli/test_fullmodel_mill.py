@@ -27,6 +27,7 @@ def _run(*args):
     (["--t-end", "0.01s", "--dt", "3e-5s"], "whole number"),
     (["--density", "1kg/m3"], "--density"),
     (["--contact", "hertz"], "--contact"),
+    (["--vtk", "paths.txt"], "--vtk"),
 ])
 def test_bad_input_exits_2(args, word):
     r = _run(*args, "--json")
@@ -42,10 +43,13 @@ def test_bad_input_exits_2(args, word):
 
 @pytest.mark.validation
 def test_json_contract(tmp_path):
-    """6 particles of 10 and 100 um, 0.1 s: the keys of the study, the anchors, the plot."""
-    png = tmp_path / "mill.png"
+    """6 particles of 10 and 100 um, 0.1 s: the keys of the study, the anchors, the plot, the
+    paths (.vtp: one line per particle over the 11 frames 0-0.1 s, the walls as triangles)."""
+    import xml.etree.ElementTree as ET
+
+    png, vtp = tmp_path / "mill.png", tmp_path / "traj.vtp"
     r = _run("--sizes", "10um,100um", "--particles", "6", "--t-end", "0.1s", "--t-limit",
-             "0.5s", "--json", "--plot", str(png))
+             "0.5s", "--json", "--plot", str(png), "--vtk", str(vtp))
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
     for key in ("d50_m", "sharpness", "upflow_velocity_m_per_s", "elutriation_d50_m",
@@ -58,3 +62,7 @@ def test_json_contract(tmp_path):
     assert row["passed_fraction"] + row["coarse_fraction"] == pytest.approx(1.0)
     assert out["sizes"][1]["zones"]["0.1"]
     assert png.stat().st_size > 0
+    assert out["vtk"]["frames"] == 11 and out["vtk"]["first_particle"] == {"1e-05": 0,
+                                                                          "0.0001": 6}
+    piece = ET.parse(vtp).getroot().find("PolyData/Piece")
+    assert int(piece.get("NumberOfLines")) == 12 and int(piece.get("NumberOfPolys")) > 0

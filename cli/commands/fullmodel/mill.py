@@ -49,6 +49,11 @@ def add_args(p):
     p.add_argument("--seed", default="0", help="random seed of the injection positions")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="PNG", help="grade efficiency and particle positions")
+    p.add_argument("--vtk", metavar="VTP", help="the seed study's trajectories (every 10 ms, all "
+                        "sizes; XML PolyData .vtp, or legacy .vtk) and the mill's walls")
+
+
+FRAME_STEP = 0.01   # s: the --vtk paths' recording interval
 
 
 def _sizes(text):
@@ -67,7 +72,7 @@ def _sizes(text):
     return sizes
 
 
-def _plot(path, out, runs, geometry):
+def _plot(path, out, runs, geometry, times):
     """Passed fraction with the anchors (like seed fig. 7) and, per size, the particles' positions
     at the snapshot times (like seed figs. 3-6)."""
     import matplotlib
@@ -98,7 +103,6 @@ def _plot(path, out, runs, geometry):
             ax.plot([x0, x1, x1, x0, x0], [z0, z0, z1, z1, z0], color="0.7", lw=0.8)
         ax.add_patch(plt.Circle(geometry.rotor_centre, geometry.rotor_radius, color="0.85"))
         ax.add_patch(plt.Circle(geometry.outlet_centre, geometry.outlet_radius, fill=False))
-        times = sorted(run.snapshots)
         colours = plt.cm.viridis(np.linspace(0, 1, len(times)))
         for t, c in zip(times, colours):
             pos = run.snapshots[t]
@@ -122,6 +126,10 @@ def run(args):
 
     if args.plot:
         args.plot = str(plot_file(args.plot))  # before the run
+    if args.vtk:
+        from cli.paths import output_file
+
+        args.vtk = str(output_file(args.vtk, "--vtk", (".vtp", ".vtk"), default_suffix=".vtp"))
     sizes = _sizes(args.sizes)
     kinds = {"density": "density", "rotor_speed": "frequency", "air_flow": "flow_rate",
              "air_density": "density", "air_viscosity": "viscosity", "t_end": "time",
@@ -152,9 +160,12 @@ def run(args):
     t0 = time.perf_counter()
     runs = []
     snapshots = sorted({t for t in S.SEED_SNAPSHOTS if t < values["t_end"]} | {values["t_end"]})
+    frame_step = None
+    if args.vtk:  # 10 ms frames (or one per flow step when --dt is longer)
+        frame_step = values["dt"] * max(1, round(FRAME_STEP / values["dt"]))
     seed_rows = S.size_fraction_study(flow, sizes=sizes, particles=n, seed=seed,
                                       t_end=values["t_end"], snapshot_times=tuple(snapshots),
-                                      runs=runs, **common)
+                                      runs=runs, frame_step=frame_step, **common)
     ge = S.grade_efficiency(flow, sizes=sizes, particles=n, seed=seed,
                             t_limit=values["t_limit"], **common)
     d_orbit, r_o, u_r, u_t = S.equilibrium_orbit_d50(flow, values["density"],
@@ -176,7 +187,16 @@ def run(args):
            "classifier_radial_velocity_m_per_s": u_r, "equilibrium_orbit_d50_m": d_orbit,
            "wall_time_s": time.perf_counter() - t0}
     if args.plot:
-        _plot(args.plot, out, runs, flow.geometry)
+        _plot(args.plot, out, runs, flow.geometry, snapshots)
+    if args.vtk:
+        from fullmodels.dem.output import write_vtk
+
+        frames = S.PathFrames(runs)
+        write_vtk(frames, args.vtk, surfaces=flow.geometry.wall_surfaces())
+        out["vtk"] = {"path": args.vtk, "frame_step_s": frame_step,
+                      "frames": len(frames.times),
+                      "first_particle": dict(zip((f"{d:g}" for d in sizes), frames.first)),
+                      "surfaces": [name for name, _ in flow.geometry.wall_surfaces()]}
     if args.json:
         from cli import strict_json
 

@@ -33,6 +33,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 ZONES = ("G", "D", "R", "C")
 ZONE_NAMES = {"G": "grinding chamber", "D": "duct", "R": "recirculation channel",
               "C": "classifier"}
@@ -87,6 +89,35 @@ class MillGeometry:
     @property
     def duct_area(self):
         return self.width * (self.depth - self.partition_x)
+
+    def wall_surfaces(self, segments=48):
+        """The walls as triangles for drawing (``[(name, (nt, 3, 3))]``: the housing's section
+        outline with its chamfers and the inlet left open, the duct's partition, the flywheel's
+        swept cylinder and the outlet tube), each edge of the x-z section extruded over the
+        passage width; circles as ``segments``-gons."""
+        c, L, H, w = self.chamfer, self.depth, self.height, 0.5 * self.width
+        z0, z1 = self.inlet_z
+        outline = [(0.0, z1), (0.0, H - c), (c, H), (L - c, H), (L, H - c), (L, c), (L - c, 0.0),
+                   (c, 0.0), (0.0, c), (0.0, z0)]
+        housing = list(zip(outline[:-1], outline[1:]))
+        partition = [((self.partition_x, self.chamber_height), (self.partition_x, self.duct_top))]
+
+        def circle(centre, r):
+            a = np.linspace(0.0, 2.0 * math.pi, segments + 1)
+            pts = list(zip(centre[0] + r * np.cos(a), centre[1] + r * np.sin(a)))
+            return list(zip(pts[:-1], pts[1:]))
+
+        def extrude(edges):
+            tris = []
+            for (xa, za), (xb, zb) in edges:
+                p00, p01 = (xa, -w, za), (xa, w, za)
+                p10, p11 = (xb, -w, zb), (xb, w, zb)
+                tris += [(p00, p10, p11), (p00, p11, p01)]
+            return np.array(tris, dtype=float)
+
+        return [("housing", extrude(housing)), ("partition", extrude(partition)),
+                ("flywheel", extrude(circle(self.rotor_centre, self.rotor_radius))),
+                ("outlet-tube", extrude(circle(self.outlet_centre, self.outlet_radius)))]
 
     def tip_speed(self, speed_rpm):
         """Beater tip speed Ω R [m/s] (104.7 m/s at 1000 rpm)."""

@@ -112,24 +112,35 @@ def grade_efficiency(flow=MillAirFlow(), sizes=None, particles=200, seed=0, t_li
 def size_fraction_study(flow=MillAirFlow(), sizes=SEED_SIZES, particles=360, seed=0,
                         t_end=0.72, snapshot_times=SEED_SNAPSHOTS, density=COAL_DENSITY,
                         air_density=AIR_DENSITY, air_viscosity=AIR_VISCOSITY, contact="impulse",
-                        dt=5e-5, runs=None):
+                        dt=5e-5, runs=None, frame_step=None):
     """The paper's study (§4): each size injected alone at the inlet, tracked for ``t_end``, the
     escaped fraction counted then (fig. 7), and where the particles are at ``snapshot_times``
     (figs. 3–6): per size ``{diameter_m, escaped_fraction, stderr, zones: {time: {zone:
     fraction}}, recirculated_fraction (entered the recirculation channel or fell back down the
     duct after reaching the classifier), classifier_entries, impacts_per_particle}``. ``runs``: a
-    list that receives the :class:`.tracking.MillRun` of each size (for plots)."""
+    list that receives the :class:`.tracking.MillRun` of each size (for plots); ``frame_step``
+    [s]: its runs also record every particle's position and velocity every ``frame_step`` from
+    0 to ``t_end`` (the paths of :class:`PathFrames`; a whole number of flow steps)."""
+    wanted = {float(s) for s in snapshot_times}
+    times = sorted(wanted)
+    if frame_step is not None:
+        k = round(frame_step / dt)
+        if k < 1 or abs(frame_step - k * dt) > 1e-9 * frame_step:
+            raise ValueError("frame_step must be a whole number of flow steps dt")
+        times = sorted(wanted | {round(j * k * dt, 12) for j in range(int(t_end / (k * dt)) + 1)})
     out = []
     for d in sizes:
         run = track_mill(flow, diameter=d, density=density, particles=particles, seed=seed,
                          t_end=t_end, dt=dt, contact=contact, air_density=air_density,
-                         air_viscosity=air_viscosity, snapshot_times=snapshot_times)
+                         air_viscosity=air_viscosity, snapshot_times=tuple(times))
         if runs is not None:
             runs.append(run)
         n = run.n
         P = run.passed_fraction()
         zones = {}
         for s, pos in run.snapshots.items():
+            if s not in wanted:
+                continue
             counts = {z: 0 for z in ZONE_OF}
             inside = np.isfinite(pos[:, 0])
             for p in pos[inside]:
@@ -143,6 +154,22 @@ def size_fraction_study(flow=MillAirFlow(), sizes=SEED_SIZES, particles=360, see
                     "classifier_entries": float(run.classifier_entries.mean()),
                     "impacts_per_particle": float(run.impacts.mean())})
     return out
+
+
+class PathFrames:
+    """The recorded paths of several runs as one set of particles (what
+    :func:`fullmodels.dem.output.write_vtk` draws): ``times`` (nrec,), ``positions`` and
+    ``velocities`` (nrec, n, 3), NaN once a particle has left; the particles of run k are
+    ``first[k]`` to ``first[k] + n_k - 1``. The runs must share their recorded times (e.g.
+    :func:`size_fraction_study` with ``frame_step``)."""
+
+    def __init__(self, runs):
+        self.times = np.array(sorted(runs[0].snapshots))
+        self.positions = np.concatenate([np.stack([r.snapshots[t] for t in self.times])
+                                         for r in runs], axis=1)
+        self.velocities = np.concatenate([np.stack([r.snapshot_velocities[t]
+                                                    for t in self.times]) for r in runs], axis=1)
+        self.first = [int(x) for x in np.cumsum([0] + [r.n for r in runs[:-1]])]
 
 
 def _zone_at(geometry, x, z):

@@ -89,6 +89,7 @@ class MillRun:
     snapshots: dict            # time -> (n, 3) positions (NaN once left)
     t_end: float
     info: dict = field(default_factory=dict)
+    snapshot_velocities: dict = field(default_factory=dict)   # time -> (n, 3) (NaN once left)
 
     @property
     def n(self):
@@ -145,9 +146,10 @@ def track_mill(flow=MillAirFlow(), diameter=1e-5, density=COAL_DENSITY, particle
     entries = np.zeros(n, int)
     impacts = np.zeros(n, int)
     snaps = {float(s): np.full((n, 3), np.nan) for s in snapshot_times if s <= t_end + 1e-12}
-    for s, arr in snaps.items():
-        if s == 0.0:
-            arr[:] = x
+    snap_v = {s: np.full((n, 3), np.nan) for s in snaps}
+    if 0.0 in snaps:
+        snaps[0.0][:], snap_v[0.0][:] = x, v
+    snap_t = np.array(sorted(snaps))
     rounds = runs = 0
     wall_impacts = {}
     while True:
@@ -186,11 +188,14 @@ def track_mill(flow=MillAirFlow(), diameter=1e-5, density=COAL_DENSITY, particle
                         passed_at = float(times[kk])
                         seg = passed_at
                 # snapshots inside this segment, cut at the run's end
-                for s, arr in snaps.items():
-                    if clock[i] < s <= min(clock[i] + seg, t_end) + 1e-12:
-                        kk = min(int(round((s - clock[i]) / dt)), len(times) - 1)
-                        # the record of the step that left the zone is NaN: the final state
-                        arr[i] = P[kk, j] if np.isfinite(P[kk, j, 0]) else res.final.x[j]
+                lo = np.searchsorted(snap_t, clock[i], side="right")
+                hi = np.searchsorted(snap_t, min(clock[i] + seg, t_end) + 1e-12, side="right")
+                for s in snap_t[lo:hi]:
+                    kk = min(int(round((s - clock[i]) / dt)), len(times) - 1)
+                    # the record of the step that left the zone is NaN: the final state
+                    left = not np.isfinite(P[kk, j, 0])
+                    snaps[s][i] = res.final.x[j] if left else P[kk, j]
+                    snap_v[s][i] = res.final.v[j] if left else res.velocities[kk, j]
                 if clock[i] + seg > t_end + 1e-12:
                     # the run's end falls inside this segment: the particle is in this zone then
                     clock[i] = t_end
@@ -218,4 +223,4 @@ def track_mill(flow=MillAirFlow(), diameter=1e-5, density=COAL_DENSITY, particle
     return MillRun(diameter, density, zone, status, clock, fate, entries, impacts, snaps, t_end,
                    {"rounds": rounds, "runs": runs, "contact": contact, "dt": dt,
                     "chunk": chunk, "unfinished": int(np.sum(status == ACTIVE)),
-                    "impacts_by_wall": wall_impacts})
+                    "impacts_by_wall": wall_impacts}, snap_v)
