@@ -13,6 +13,10 @@ stays fast). Public API::
     rom.exit_position(shear_modulus, field, r1, particle_radius, artifact=None, extrapolate=False)
         -> SortingAnswer        # electrokinetic sorter (Zhou et al. 2016): outlet, exit, error
     rom.separation(answers), rom.weakest_separating_field(moduli, r1, particle_radius, ...)
+    rom.grade_efficiency(rotor_speed_rpm, air_flow=None, density=None, sizes=None, artifact=None,
+                         extrapolate=False) -> ClassifyAnswer   # beater mill (Marijnissen &
+                                                                # Rojek 2016): d50, kappa, 1 - T
+    rom.speed_for_d50(target_d50, air_flow_ref, ...)   # through the fan law Q = Q_ref N/1000 rpm
     rom.focusing_length_law(beta, ca, C=0.29)        # Villone (2019), eq. 15
     rom.duct_velocity(y, z)                           # square-duct Poiseuille, u/ū
     rom.load_artifact(path), rom.default_artifact(name)
@@ -28,6 +32,7 @@ _LAZY = {
     "pump_flow_rate": "pump", "optimal_width": "pump",
     "exit_position": "electrokinetic", "separation": "electrokinetic",
     "weakest_separating_field": "electrokinetic",
+    "grade_efficiency": "classify", "speed_for_d50": "classify",
     "focusing_length_law": "laws",
     "duct_velocity": "duct",
     "load_artifact": "artifact", "default_artifact": "artifact", "Artifact": "artifact",

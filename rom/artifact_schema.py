@@ -52,6 +52,16 @@ KINDS = {
                      "force curve": ({"coef_force_coefficient": ("f", 1, None)}, {})},
         "params": {"log_x_range": "range"},
     },
+    "grade_efficiency": {
+        "domain": ("rotor_speed_rpm", "air_flow"),
+        "arrays": {"d50_coef": ("f", 1, None), "m_coef": ("f", 1, None)},
+        "optional": {},
+        "params": {"m_bounds": "range", "q_ref": "number", "n_ref": "number",
+                   "default_air_flow": "number", "density": "number", "air_density": "number",
+                   "air_viscosity": "number", "passage_width_m": "number",
+                   "duct_area_m2": "number", "outlet_radius_m": "number",
+                   "flap_angle_deg": "number"},
+    },
 }
 _STRINGS = ("name", "kind", "model", "model_version", "campaign_hash", "package_version",
             "created")
@@ -158,6 +168,9 @@ def check_arrays(meta, arrays, where):
             n = arrays["focus_terms"].shape[0]
             if arrays["focus_coef_L"].shape[0] != n or arrays["focus_coef_T"].shape[0] != n:
                 _fail(where, "focus table: terms and coefficients differ in length")
+    if meta["kind"] == "grade_efficiency" and (arrays["d50_coef"].shape != (4,)
+                                               or arrays["m_coef"].shape != (3,)):
+        _fail(where, "the grade-efficiency law needs 4 coefficients of ln d50 and 3 of m")
     if meta["kind"] == "pump_correlation":
         outputs = meta["params"].get("outputs")
         if outputs is not None and not (isinstance(outputs, list)

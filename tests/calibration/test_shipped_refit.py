@@ -48,25 +48,26 @@ SHIPPED = REPO / "rom" / "artifacts"
 KEPT = REPO / "campaigns" / "migration-default"
 
 
-def test_shipped_migration_artifact_refits_byte_identically(tmp_path):
-    meta = json.loads((SHIPPED / "migration.json").read_text())
-    out = tmp_path / "migration-default"
-    shutil.copytree(KEPT, out)
+def _refit_as_shipped(name, kept, tmp_path):
+    """`partrom calibrate NAME --plan default --refit --json` on a copy of ``kept`` in a fresh
+    process, with the shipped artifact's creation time as SOURCE_DATE_EPOCH and one BLAS thread:
+    (shipped metadata, the command's summary, the copy)."""
+    meta = json.loads((SHIPPED / f"{name}.json").read_text())
+    out = tmp_path / kept.name
+    shutil.copytree(kept, out)
     created = dt.datetime.fromisoformat(meta["created"])
     env = {**os.environ, "SOURCE_DATE_EPOCH": str(int(created.timestamp())),
            "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
            "PYTHONPATH": os.pathsep.join([str(REPO), os.environ.get("PYTHONPATH", "")])}
-    p = subprocess.run([sys.executable, "-m", "cli.main", "calibrate", "migration", "--plan",
+    p = subprocess.run([sys.executable, "-m", "cli.main", "calibrate", name, "--plan",
                         "default", "--out", str(out), "--refit", "--json"], cwd=REPO, env=env,
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
-    summary = json.loads(p.stdout)
-    path = Path(summary["artifact"])
-    assert summary["model_version"] == meta["model_version"] and summary["refit"] is True
-    assert sorted(p.name for p in (out / "records").iterdir()) == \
-        sorted(p.name for p in (KEPT / "records").iterdir())  # nothing re-keyed or added
-    with np.load(out / "migration.npz", allow_pickle=False) as new, \
-            np.load(SHIPPED / "migration.npz", allow_pickle=False) as old:
+    return meta, json.loads(p.stdout), out
+
+
+def _same_arrays_to_round_off(new_npz, old_npz):
+    with np.load(new_npz, allow_pickle=False) as new, np.load(old_npz, allow_pickle=False) as old:
         assert sorted(new.files) == sorted(old.files)
         for k in old.files:
             a, b = old[k], new[k]
@@ -75,6 +76,15 @@ def test_shipped_migration_artifact_refits_byte_identically(tmp_path):
                 np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-12, err_msg=k)
             else:
                 assert np.array_equal(a, b), k
+
+
+def test_shipped_migration_artifact_refits_byte_identically(tmp_path):
+    meta, summary, out = _refit_as_shipped("migration", KEPT, tmp_path)
+    path = Path(summary["artifact"])
+    assert summary["model_version"] == meta["model_version"] and summary["refit"] is True
+    assert sorted(p.name for p in (out / "records").iterdir()) == \
+        sorted(p.name for p in (KEPT / "records").iterdir())  # nothing re-keyed or added
+    _same_arrays_to_round_off(out / "migration.npz", SHIPPED / "migration.npz")
     _same_to_round_off(json.loads((SHIPPED / "migration.json").read_text()),
                        json.loads(path.read_text()))
 
@@ -115,3 +125,14 @@ def test_shipped_electrokinetic_artifact_is_the_refit_of_its_kept_records(tmp_pa
         a, b = exit_position(*q, artifact=new), exit_position(*q, artifact=old)
         assert abs(a.exit_position_m - b.exit_position_m) < 1e-9, q
         assert abs(a.uncertainty_m - b.uncertainty_m) < 1e-9, q
+
+
+def test_shipped_mill_artifact_is_the_refit_of_its_kept_records(tmp_path):
+    """`partrom calibrate mill --plan default --refit` of campaigns/mill-default (15 operating
+    points, no model runs) with the shipped creation time gives the shipped grade-efficiency
+    artifact back: every key, shape and string equal, every float within 1e-9."""
+    meta, summary, out = _refit_as_shipped("mill", REPO / "campaigns" / "mill-default", tmp_path)
+    path = Path(summary["artifact"])
+    assert summary["model_version"] == meta["model_version"] == "mill-1.0.0"
+    _same_arrays_to_round_off(path.with_suffix(".npz"), SHIPPED / "mill.npz")
+    _same_to_round_off(meta, json.loads(path.read_text()))

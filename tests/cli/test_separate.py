@@ -91,17 +91,10 @@ def test_solve_for_field(artifact):
 
 def test_query_path_imports_no_solver_or_learner(artifact):
     """The design query must not load numba, scikit-learn, scipy or the full models."""
-    code = ("import sys, io, contextlib\nfrom cli.main import main\n"
-            "with contextlib.redirect_stdout(io.StringIO()):\n"
-            f"    main(['separate', '--shear-modulus', '20Pa,200Pa', '--field', '30kV/m', "
-            f"'--artifact', {artifact!r}, '--json'])\n"
-            "bad = [m for m in sys.modules if m.split('.')[0] in "
-            "('numba', 'sklearn', 'scipy', 'fullmodels', 'calibration', 'pyamg', 'matplotlib')]\n"
-            "print(bad)\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
-                         timeout=120)
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.strip().splitlines()[-1] == "[]"
+    from inprocess_cli import heavy_imports_of
+
+    assert heavy_imports_of(["separate", "--shear-modulus", "20Pa,200Pa", "--field", "30kV/m",
+                             "--artifact", artifact, "--json"]) == "[]"
 
 
 

@@ -27,7 +27,8 @@ def test_each_full_model_exports_one_spec(package):
 
 
 def test_model_names_are_unique():
-    assert sorted(all_models()) == sorted({"migration", "pumps", "dem", "electrokinetic"})
+    assert sorted(all_models()) == sorted({"migration", "pumps", "dem", "electrokinetic",
+                                           "mill"})
 
 
 def test_dem_spec_runs_a_scenario_like_the_scenario_itself():
@@ -60,3 +61,21 @@ def test_electrokinetic_spec_checks_its_parameters_before_meshing():
         MODEL.run({**ok, "shear_modulus": -20.0})
     with pytest.raises(ValueError, match="on or outside a wall"):
         MODEL.run({**ok, "start_y": 5e-6})
+
+
+def test_mill_spec_checks_its_parameters_before_tracking():
+    from fullmodels.machines.mill import MODEL
+
+    ok = {"rotor_speed": 1000 / 60, "air_flow": 5.0, "sizes": [1e-5], "particles": 2, "seed": 1}
+    with pytest.raises(ValueError, match="lack"):
+        MODEL.run({"air_flow": 5.0})
+    with pytest.raises(ValueError, match="unknown key"):
+        MODEL.run({**ok, "size": 1e-5})
+    with pytest.raises(ValueError, match="increasing"):
+        MODEL.run({**ok, "sizes": [2e-5, 1e-5]})
+    with pytest.raises(ValueError, match="air_flow = 100.0 is outside"):
+        MODEL.run({**ok, "air_flow": 100.0})
+    with pytest.raises(ValueError, match="integers"):
+        MODEL.run({**ok, "particles": 2.5})
+    with pytest.raises(ValueError, match="no named resolutions"):
+        MODEL.run(ok, resolution="coarse")
