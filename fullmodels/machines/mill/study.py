@@ -87,16 +87,19 @@ def cut_size(sizes, coarse):
 
 def grade_efficiency(flow=MillAirFlow(), sizes=None, particles=200, seed=0, t_limit=5.0,
                      density=COAL_DENSITY, air_density=AIR_DENSITY, air_viscosity=AIR_VISCOSITY,
-                     contact="impulse", dt=5e-5):
+                     contact="impulse", dt=5e-5, runs=None):
     """The first-pass grade efficiency (module docstring) at ``sizes`` [m] (default 12 sizes
     1–300 µm): ``{"rows": [{diameter_m, passed_fraction, coarse_fraction, stderr, passed,
-    rejected, undecided, particles}], "d50_m", "sharpness"}``."""
+    rejected, undecided, particles}], "d50_m", "sharpness"}``. ``runs``: a list that receives
+    the :class:`.tracking.MillRun` of each size (e.g. to count particle-steps)."""
     sizes = list(sizes) if sizes is not None else list(np.geomspace(1e-6, 3e-4, 12))
     rows = []
     for d in sizes:
         run = track_mill(flow, diameter=d, density=density, particles=particles, seed=seed,
                          t_end=t_limit, dt=dt, contact=contact, air_density=air_density,
                          air_viscosity=air_viscosity, snapshot_times=(), stop_at_fate=True)
+        if runs is not None:
+            runs.append(run)
         n = run.n
         passed = int(np.sum(run.fate == FATE_PASSED))
         rejected = int(np.sum(run.fate == FATE_REJECTED))
