@@ -48,9 +48,10 @@ def register_mill():
 
     return register(CampaignSpec(
         name="mill", model=MODEL, adapter=MillPoint(), domain=DOMAIN,
-        plans={"quick": PlanChoice(lambda: _grid((800.0, 1250.0), (3.0, 8.0)), None,
-                                   "the corners: 800 and 1250 rpm at 3 and 8 m^3/s"),
-               # the quick plan's corners are points of the default grid (their records reused)
+        plans={"quick": PlanChoice(lambda: _grid((800.0, 1250.0), (3.0, 5.0, 8.0)), None,
+                                   "800 and 1250 rpm at 3, 5 and 8 m^3/s (the fewest points the "
+                                   "fit takes: 6)"),
+               # the quick plan's points are points of the default grid (their records reused)
                "default": PlanChoice(lambda: _grid(SPEEDS, AIR_FLOWS), None,
                                      "800, 1000, 1250 rpm x 3, 4, 5, 6.5, 8 m^3/s")},
         fitter=fit_campaign, surrogate=surrogate,

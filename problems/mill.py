@@ -6,6 +6,8 @@ from .parameters import Parameter, ParameterTable
 PARAMETERS = ParameterTable(
     Parameter("size", "m", 5e-7, 1e-3, "particle diameter (at most 1 mm: the drag law's Re range "
               "at the flywheel's speeds)"),
+    Parameter("sizes", "m", 5e-7, 1e-3, "the particle diameters of one grade-efficiency curve "
+              "(a list, increasing; each in the range of size)"),
     Parameter("density", "kg/m^3", 500.0, 8000.0, "particle density (1550: the seed's coal)"),
     Parameter("particles", "1", 1, 100000, "particles per size"),
     Parameter("rotor_speed", "Hz", 5.0, 30.0, "flywheel speed (300-1800 rpm)"),

@@ -51,7 +51,7 @@ def run_point(params):
     p = dict(params)
     if p.pop("resolution", None) is not None:
         raise ValueError("the mill model has no named resolutions: give 'dt' (s)")
-    names = set(PARAMETERS.names()) - {"size", "t_end"} | {"sizes"}
+    names = set(PARAMETERS.names()) - {"size", "t_end"}
     unknown = sorted(set(p) - names)
     if unknown:
         raise ValueError(f"run_point params: unknown key(s) {unknown}; accepted: "
@@ -59,7 +59,7 @@ def run_point(params):
     missing = [k for k in REQUIRED if k not in p]
     if missing:
         raise ValueError(f"run_point params lack {missing}")
-    sizes = [PARAMETERS["size"].check(d, "sizes") for d in p.pop("sizes")]
+    sizes = [PARAMETERS["sizes"].check(d) for d in p.pop("sizes")]
     if not sizes or sorted(set(sizes)) != sizes:
         raise ValueError("sizes must be a non-empty increasing list without repeats")
     v = PARAMETERS.check(**{**DEFAULTS, **p})
