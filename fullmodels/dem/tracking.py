@@ -170,9 +170,9 @@ class TrackResult:
                         "final_velocity": self.final.v[i].tolist()})
         return out
 
-    def surface_tallies(self):
+    def surface_tallies(self, group_of=None):
         """{name: impact statistics} of every solid wall, walls of one name pooled (a wall
-        group): ``impacts``, ``impacts_per_particle`` (mean, standard error over the particles),
+        group; ``group_of(name)``, if given, maps each wall's name to the group it pools into): ``impacts``, ``impacts_per_particle`` (mean, standard error over the particles),
         ``v_n`` and ``v_t`` (mean, rms, max, standard error of the mean; m/s), ``impact_energy_J``
         (sum of ½ m |v_rel|² at first contact), ``peak_force_N`` (None for walls of the impulse
         law, which has no force) and ``erosion`` (the sum of
@@ -187,6 +187,8 @@ class TrackResult:
         for k, name in enumerate(self.surface_names[:len(self.wall_tallies)]):
             if self.wall_kinds is not None and self.wall_kinds[k] == _c.Outlet.wtype:
                 continue
+            if group_of is not None:
+                name = group_of(name)
             groups.setdefault(name, []).append(k)
             if self.wall_impact_counts is not None:
                 counts = self.wall_impact_counts[:, k]

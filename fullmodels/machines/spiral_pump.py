@@ -55,10 +55,13 @@ from ..dem.meshes import quads
 
 __all__ = ["SpiralPumpGeometry", "PassageFlow", "GRAVITY", "wiesner_slip_factor", "walls",
            "impeller_blade", "guide_vane", "hub_surface", "track_particles", "axial_profile",
-           "region_volume_fractions"]
+           "region_volume_fractions", "surface_kind", "surface_kind_statistics",
+           "impeller_swirl_second_half", "SURFACE_KINDS", "GUIDE_HUB_PROFILES"]
 
 GRAVITY = 9.81
 REGION_KINDS = ("impeller", "guide")
+GUIDE_HUB_PROFILES = ("linear", "early", "late")
+SURFACE_KINDS = ("impeller", "guide", "hub", "casing")
 
 
 def wiesner_slip_factor(blade_angle, blades):
@@ -83,6 +86,7 @@ class SpiralPumpGeometry:
     stages: int = 3
     # chosen
     guide_hub_outlet_diameter: float = 0.0884
+    guide_hub_profile: str = "linear"
     blade_thickness: float = 3e-3
     tip_clearance: float = 5e-4
 
@@ -95,6 +99,9 @@ class SpiralPumpGeometry:
                      "blade_thickness"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be > 0, got {getattr(self, name)}")
+        if self.guide_hub_profile not in GUIDE_HUB_PROFILES:
+            raise ValueError(f"guide_hub_profile must be one of {', '.join(GUIDE_HUB_PROFILES)}, "
+                             f"got {self.guide_hub_profile!r}")
         if not (isinstance(self.stages, int) and self.stages >= 1):
             raise ValueError(f"stages must be an integer >= 1, got {self.stages!r}")
         if not 0 <= self.tip_clearance < 0.5 * (self.casing_diameter - self.hub_outlet_diameter):
@@ -136,12 +143,22 @@ class SpiralPumpGeometry:
         return guide, stage, np.clip(zeta, 0.0, 1.0)
 
     def hub_radius(self, z):
-        """Hub radius and its slope dr_h/dz at z (linear in each row)."""
+        """Hub radius and its slope dr_h/dz at z: linear through the impeller; through the guide
+        vane r₂ + (r₃ − r₂) f(ζ) with f of ``guide_hub_profile`` (``"linear"``: f = ζ;
+        ``"early"``: the fall over the vane's first half, f = min(1, 2ζ); ``"late"``: over its
+        second half, f = max(0, 2ζ − 1); the two alternatives bracket the chosen linear fall)."""
         guide, _, zeta = self._local(z)
         r1, r2 = 0.5 * self.hub_inlet_diameter, 0.5 * self.hub_outlet_diameter
         r3 = 0.5 * self.guide_hub_outlet_diameter
-        rh = np.where(guide, r2 + (r3 - r2) * zeta, r1 + (r2 - r1) * zeta)
-        slope = np.where(guide, (r3 - r2) / self.guide_length, (r2 - r1) / self.impeller_length)
+        if self.guide_hub_profile == "linear":
+            f, df = zeta, np.ones_like(zeta)
+        elif self.guide_hub_profile == "early":
+            f, df = np.minimum(1.0, 2.0 * zeta), np.where(zeta < 0.5, 2.0, 0.0)
+        else:
+            f, df = np.maximum(0.0, 2.0 * zeta - 1.0), np.where(zeta > 0.5, 2.0, 0.0)
+        rh = np.where(guide, r2 + (r3 - r2) * f, r1 + (r2 - r1) * zeta)
+        slope = np.where(guide, (r3 - r2) / self.guide_length * df,
+                         (r2 - r1) / self.impeller_length)
         zc = np.asarray(z, float)
         slope = np.where((zc < 0.0) | (zc > self.length), 0.0, slope)
         return rh, slope
@@ -546,3 +563,45 @@ def region_volume_fractions(result, flow=PassageFlow(), mass_fraction=0.002, den
             row["residence_time_s"] = row["volume_fraction"] = row["stderr"] = None
         out.append(row)
     return out
+
+
+def surface_kind(name):
+    """The kind of a wall of :func:`walls`: ``impeller`` (impeller blades), ``guide`` (guide
+    vanes), ``hub`` (impeller and guide-vane hubs) or ``casing``."""
+    if name == "casing":
+        return "casing"
+    if name.endswith("-hub"):
+        return "hub"
+    if name.endswith("-blades"):
+        return name.split("-", 1)[0]
+    raise ValueError(f"{name!r} is not a wall of the spiral-vane pump")
+
+
+def surface_kind_statistics(result):
+    """Impact statistics per surface kind (:data:`SURFACE_KINDS`; the three stages pooled):
+    :meth:`fullmodels.dem.tracking.TrackResult.surface_tallies` with the walls grouped by
+    :func:`surface_kind` (impacts per particle with its standard error over the particles; the
+    mean normal impact speed ``v_n`` with its standard error over the impacts)."""
+    out = result.surface_tallies(group_of=surface_kind)
+    return {k: out[k] for k in SURFACE_KINDS if k in out}
+
+
+def impeller_swirl_second_half(result, geometry=SpiralPumpGeometry(), stage=1):
+    """The particles' mean circumferential velocity over the second half of impeller ``stage``
+    [m/s] (the issue's swirl check): per particle the mean over its recorded positions there, then
+    the mean and standard error over the particles that have any; (mean, stderr)."""
+    z0 = (stage - 1) * geometry.stage_length
+    a, b = z0 + 0.5 * geometry.impeller_length, z0 + geometry.impeller_length
+    x, v = result.positions, result.velocities
+    per = []
+    for i in range(x.shape[1]):
+        m = np.isfinite(x[:, i, 0]) & (x[:, i, 2] >= a) & (x[:, i, 2] < b)
+        if m.any():
+            X, V = x[m, i], v[m, i]
+            r = np.maximum(np.hypot(X[:, 0], X[:, 1]), 1e-12)
+            per.append(float(np.mean((X[:, 0] * V[:, 1] - X[:, 1] * V[:, 0]) / r)))
+    per = np.array(per)
+    if per.size == 0:
+        return None, None
+    return float(per.mean()), (float(per.std(ddof=1) / math.sqrt(per.size)) if per.size > 1
+                               else None)

@@ -96,6 +96,38 @@ def test_divergence_free_and_no_flux_through_hub_and_casing():
     assert np.abs(f.radial(np.full_like(zz, G.casing_radius), zz)).max() < 1e-15
 
 
+@pytest.mark.parametrize("profile", S.GUIDE_HUB_PROFILES)
+def test_guide_hub_profiles_end_where_the_rows_meet_and_keep_continuity(profile):
+    """The guide-vane hub profiles of the sensitivity study (docs/machines.md): each runs from the
+    impeller's outlet hub (98.6 mm, Shi et al. 2025 Table 1) to the next impeller's inlet hub
+    (88.4 mm), its slope is the derivative of its radius (central differences to 1e-9 away from
+    the kinks), and the flow stays tangent to it with the flux Q through every station (round-off)."""
+    g = S.SpiralPumpGeometry(guide_hub_profile=profile)
+    f = S.PassageFlow(geometry=g)
+    z0, z1 = g.impeller_length, g.stage_length
+    assert g.hub_radius(np.array([z0, z1]))[0] == pytest.approx([0.0493, 0.0442], rel=1e-12)
+    z = z0 + g.guide_length * np.array([0.1, 0.3, 0.7, 0.9])
+    h = 1e-7
+    fd = (g.hub_radius(z + h)[0] - g.hub_radius(z - h)[0]) / (2 * h)
+    assert g.hub_radius(z)[1] == pytest.approx(fd, abs=1e-9)
+    zz = np.linspace(0.0, g.length, 31)
+    rh, slope = g.hub_radius(zz)
+    assert np.abs(f.radial(rh, zz) - f.axial(zz)[0] * slope).max() < 1e-12
+    for zs in np.linspace(z0, z1, 5):
+        assert f.flux(zs) == pytest.approx(f.flow_rate, rel=1e-12)
+    with pytest.raises(ValueError, match="guide_hub_profile"):
+        S.SpiralPumpGeometry(guide_hub_profile="cubic")
+
+
+def test_surface_kinds_of_the_walls():
+    """Every wall but the outlets belongs to one of the four surface kinds the surrogate reports."""
+    kinds = [S.surface_kind(w.name) for w in S.walls()]
+    assert kinds.count("impeller") == kinds.count("guide") == 3
+    assert kinds.count("hub") == 6 and kinds[-1] == "casing"
+    with pytest.raises(ValueError, match="not a wall"):
+        S.surface_kind("outlet")
+
+
 def test_euler_head_between_measured_head_and_its_loss_free_bound():
     """Euler's head of the three stages from the modelled velocity triangles at 30 m3/h and
     3000 rpm must lie between the measured head, 36.01 m (Shi et al. 2025 Table 2), and that head
