@@ -21,7 +21,7 @@ def _run(*args):
     (["--particle-diameter", "1mm", "--speed", "30000rpm"], "--speed"),
     (["--particle-diameter", "1mm", "--flow-rate", "300m3/h"], "--flow-rate"),
     (["--particle-diameter", "1mm", "--t-end", "0.01s", "--dt", "3e-4s"], "whole number"),
-    (["--particle-diameter", "1mm", "--vtk", "out.vtp"], "--vtk"),
+    (["--particle-diameter", "1mm", "--vtk", "out.vtu"], "--vtk"),
 ])
 def test_bad_input_exits_2(args, word):
     r = _run(*args, "--json")
@@ -34,8 +34,8 @@ def test_bad_input_exits_2(args, word):
 @pytest.mark.validation
 def test_json_contract(tmp_path):
     """8 particles of 1.75 mm for 50 ms: the keys of the issue, profile samples downstream with at
-    least 4 per region, surface names of the four kinds, the plot and the VTK written."""
-    png, vtk = tmp_path / "fig.png", tmp_path / "traj.vtk"
+    least 4 per region, surface names of the four kinds, the plot and the XML PolyData written."""
+    png, vtk = tmp_path / "fig.png", tmp_path / "traj.vtp"
     r = _run("--particle-diameter", "1.75mm", "--particles", "8", "--t-end", "0.05s", "--json",
              "--plot", str(png), "--vtk", str(vtk))
     assert r.returncode == 0, r.stderr
@@ -54,4 +54,5 @@ def test_json_contract(tmp_path):
     assert {"impacts_per_particle", "v_n", "peak_force_N"} <= set(out["surfaces"][0])
     assert [r["region"] for r in out["regions"]][:2] == ["impeller-1", "guide-1"]
     assert out["particles"] == 8 and png.stat().st_size > 0
-    assert vtk.read_text()[:26] == "# vtk DataFile Version 3.0" and "POLYGONS" in vtk.read_text()
+    text = vtk.read_text()
+    assert '<VTKFile type="PolyData"' in text and "<Polys>" in text and "<Lines>" in text

@@ -22,7 +22,7 @@ EPILOG = """examples:
   partrom fullmodel spiral-pump --particle-diameter 1mm --particles 40 --json
       # ~25 CPU s: swirl ~10.3 m/s through impeller 1, ~9.7 guide-vane impacts per particle
   partrom fullmodel spiral-pump --particle-diameter 1.75mm --particles 200 --plot fig12.png \\
-      --vtk traj.vtk   # velocity along the axis like seed fig. 12; trajectories and blades"""
+      --vtk traj.vtp   # velocity along the axis like seed fig. 12; trajectories and blades"""
 
 
 def add_args(p):
@@ -38,8 +38,9 @@ def add_args(p):
     p.add_argument("--seed", default="0", help="random seed of the injection positions")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="PNG", help="particle swirl and axial velocity along the axis")
-    p.add_argument("--vtk", metavar="VTK", help="trajectories and blade surfaces (legacy .vtk "
-                                                "polydata, ParaView)")
+    p.add_argument("--vtk", metavar="FILE", help="trajectories and blade surfaces for ParaView: "
+                                                 "XML PolyData (.vtp) or legacy VTK (.vtk), by "
+                                                 "the suffix")
 
 
 def _plot(path, profile, geometry, title):
@@ -77,7 +78,7 @@ def run(args):
     if args.plot:
         args.plot = str(plot_file(args.plot))  # before the run
     if args.vtk:
-        args.vtk = str(output_file(args.vtk, "--vtk", (".vtk",), default_suffix=".vtk"))
+        args.vtk = str(output_file(args.vtk, "--vtk", (".vtp", ".vtk"), default_suffix=".vtp"))
     values = {
         "particle_diameter": parse_quantity(args.particle_diameter, "length",
                                             "--particle-diameter", positive=True),
