@@ -23,7 +23,8 @@ PLUGINS_ENV = "PARTROM_CAMPAIGN_PLUGINS"
 BUILTIN_ENV = "PARTROM_BUILTIN_CAMPAIGNS"  # "0": do not register the physical campaigns
 # modules (in calibration: fullmodels imports nothing of ours) that register the physical campaigns
 BUILTIN_PROVIDERS = ("calibration.campaign_migration", "calibration.campaign_pumps",
-                     "calibration.campaign_electrokinetic", "calibration.campaign_mill")
+                     "calibration.campaign_electrokinetic", "calibration.campaign_mill",
+                     "calibration.campaign_spiral_pump")
 
 
 class FitError(RuntimeError):

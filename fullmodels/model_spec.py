@@ -62,7 +62,8 @@ class ModelSpec:
 # the full-model packages; each exports its spec as ``MODEL`` (the solver layers fullmodels.fem
 # and fullmodels.fcm, and the verification cases, are not models of a physical problem)
 MODEL_PACKAGES = ("fullmodels.migration", "fullmodels.pumps", "fullmodels.dem",
-                  "fullmodels.electrokinetic", "fullmodels.machines.mill")
+                  "fullmodels.electrokinetic", "fullmodels.machines.mill",
+                  "fullmodels.machines.spiral_pump_point")
 
 
 def all_models():

@@ -17,6 +17,8 @@ stays fast). Public API::
                          extrapolate=False) -> ClassifyAnswer   # beater mill (Marijnissen &
                                                                 # Rojek 2016): d50, kappa, 1 - T
     rom.speed_for_d50(target_d50, air_flow_ref, ...)   # through the fan law Q = Q_ref N/1000 rpm
+    rom.impacts(particle_diameter, density, speed, flow_rate, artifact=None, extrapolate=False)
+        -> [SurfaceImpacts]     # spiral-vane pump (Shi et al. 2025): per surface kind
     rom.focusing_length_law(beta, ca, C=0.29)        # Villone (2019), eq. 15
     rom.duct_velocity(y, z)                           # square-duct Poiseuille, u/ū
     rom.load_artifact(path), rom.default_artifact(name)
@@ -33,6 +35,7 @@ _LAZY = {
     "exit_position": "electrokinetic", "separation": "electrokinetic",
     "weakest_separating_field": "electrokinetic",
     "grade_efficiency": "classify", "speed_for_d50": "classify",
+    "impacts": "impacts",
     "focusing_length_law": "laws",
     "duct_velocity": "duct",
     "load_artifact": "artifact", "default_artifact": "artifact", "Artifact": "artifact",

@@ -62,6 +62,12 @@ KINDS = {
                    "duct_area_m2": "number", "outlet_radius_m": "number",
                    "flap_angle_deg": "number"},
     },
+    "spiral_pump_impacts": {
+        "domain": ("particle_diameter", "density", "speed", "flow_rate"),
+        "arrays": {"terms": ("i", 2, 4), "coef": ("f", 2, None)},
+        "optional": {},
+        "params": {"particles": "number"},
+    },
 }
 _STRINGS = ("name", "kind", "model", "model_version", "campaign_hash", "package_version",
             "created")
@@ -171,6 +177,17 @@ def check_arrays(meta, arrays, where):
     if meta["kind"] == "grade_efficiency" and (arrays["d50_coef"].shape != (4,)
                                                or arrays["m_coef"].shape != (3,)):
         _fail(where, "the grade-efficiency law needs 4 coefficients of ln d50 and 3 of m")
+    if meta["kind"] == "spiral_pump_impacts":
+        outputs = meta["params"].get("outputs")
+        if arrays["coef"].shape[1] != arrays["terms"].shape[0]:
+            _fail(where, f"{arrays['terms'].shape[0]} terms but {arrays['coef'].shape[1]} "
+                         f"coefficients per output")
+        if not (isinstance(outputs, list) and len(outputs) == arrays["coef"].shape[0]
+                and all(isinstance(o, str) for o in outputs)):
+            _fail(where, "params['outputs'] must name one output per row of 'coef'")
+        for d in ("particle_diameter", "density", "speed", "flow_rate"):
+            if not meta["domain"][d]["lo"] > 0:
+                _fail(where, f"domain[{d!r}] must be positive (the inputs enter as logarithms)")
     if meta["kind"] == "pump_correlation":
         outputs = meta["params"].get("outputs")
         if outputs is not None and not (isinstance(outputs, list)

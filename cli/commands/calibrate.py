@@ -15,7 +15,7 @@ model version they were computed with (campaign.json); when that is older than t
 artifact carries the older version and a warning says so. Records of earlier releases (keyed by
 an entry-point string) are re-keyed in place by --resume and --refit.
 
-Campaigns: migration, pump-peristaltic, pump-gear, electrokinetic, mill. Exit 0 when every point ran and the artifact
+Campaigns: migration, pump-peristaltic, pump-gear, electrokinetic, mill, spiral-pump. Exit 0 when every point ran and the artifact
 was written, 1 otherwise."""
 EPILOG = """examples:
   partrom calibrate migration --plan quick --out runs/migration-quick --workers 2
@@ -26,7 +26,8 @@ EPILOG = """examples:
 
 def add_args(p):
     p.add_argument("name", metavar="NAME", help="campaign name (migration, pump-peristaltic, "
-                   "pump-gear, electrokinetic, mill)")
+                   "pump-gear, electrokinetic, mill, "
+                   "spiral-pump)")
     p.add_argument("--plan", choices=("quick", "default"), default="quick",
                    help="sampling plan (default: quick)")
     p.add_argument("--out", metavar="DIR", required=True, help="campaign directory")

@@ -136,3 +136,16 @@ def test_shipped_mill_artifact_is_the_refit_of_its_kept_records(tmp_path):
     assert summary["model_version"] == meta["model_version"] == "mill-1.0.0"
     _same_arrays_to_round_off(path.with_suffix(".npz"), SHIPPED / "mill.npz")
     _same_to_round_off(meta, json.loads(path.read_text()))
+
+
+def test_shipped_spiral_pump_artifact_is_the_refit_of_its_kept_records(tmp_path):
+    """`partrom calibrate spiral-pump --plan default --refit` of campaigns/spiral-pump-default (20
+    points of 40 particles, no model runs) with the shipped creation time gives the shipped impact
+    surrogate back: every key, shape and string equal, every float within 1e-9 (a weighted
+    least-squares fit: machines differ in the last bits of their BLAS)."""
+    meta, summary, out = _refit_as_shipped("spiral-pump", REPO / "campaigns" /
+                                           "spiral-pump-default", tmp_path)
+    path = Path(summary["artifact"])
+    assert summary["model_version"] == meta["model_version"] == "spiral-pump-1.0.0"
+    _same_arrays_to_round_off(path.with_suffix(".npz"), SHIPPED / "spiral-pump.npz")
+    _same_to_round_off(meta, json.loads(path.read_text()))

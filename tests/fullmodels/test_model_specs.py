@@ -28,7 +28,7 @@ def test_each_full_model_exports_one_spec(package):
 
 def test_model_names_are_unique():
     assert sorted(all_models()) == sorted({"migration", "pumps", "dem", "electrokinetic",
-                                           "mill"})
+                                           "mill", "spiral-pump"})
 
 
 def test_dem_spec_runs_a_scenario_like_the_scenario_itself():
@@ -79,3 +79,23 @@ def test_mill_spec_checks_its_parameters_before_tracking():
         MODEL.run({**ok, "particles": 2.5})
     with pytest.raises(ValueError, match="no named resolutions"):
         MODEL.run(ok, resolution="coarse")
+
+
+def test_spiral_pump_spec_checks_its_parameters_before_tracking():
+    from fullmodels.machines.spiral_pump_point import MODEL, default_t_end
+
+    ok = {"particle_diameter": 1e-3, "density": 1400.0, "speed": 50.0, "flow_rate": 30 / 3600,
+          "particles": 40, "seed": 1}
+    with pytest.raises(ValueError, match="lack"):
+        MODEL.run({k: v for k, v in ok.items() if k != "seed"})   # no hidden default seed
+    with pytest.raises(ValueError, match="unknown key"):
+        MODEL.run({**ok, "blade_thickness": 2e-3})
+    with pytest.raises(ValueError, match="particles and seed must be integers"):
+        MODEL.run({**ok, "particles": 40.5})
+    with pytest.raises(ValueError, match="particle_diameter = 0.01 is outside"):
+        MODEL.run({**ok, "particle_diameter": 1e-2})
+    with pytest.raises(ValueError, match="no named resolutions"):
+        MODEL.run(ok, resolution="coarse")
+    # 0.3 s at the design flow, longer at lower flows, in whole steps of 1e-4 s
+    assert default_t_end(30 / 3600) == pytest.approx(0.3)
+    assert default_t_end(20 / 3600) == pytest.approx(0.45)

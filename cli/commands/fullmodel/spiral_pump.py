@@ -26,12 +26,10 @@ EPILOG = """examples:
 
 
 def add_args(p):
-    p.add_argument("--particle-diameter", required=True, help="particle diameter, e.g. 1mm")
+    from .._spiral_pump import add_operating_point
+
+    add_operating_point(p)
     p.add_argument("--particles", default="200", help="particles tracked (default 200)")
-    p.add_argument("--density", default="1400kg/m3", help="particle density (default 1400kg/m3, "
-                                                          "the seed's rubber)")
-    p.add_argument("--speed", default="3000rpm", help="rotor speed (default 3000rpm)")
-    p.add_argument("--flow-rate", default="30m3/h", help="flow rate (default 30m3/h)")
     p.add_argument("--t-end", default="0.3s", help="simulated time (default 0.3s: the pump's "
                                                     "length at the mean axial speed, with margin)")
     p.add_argument("--dt", default="1e-4s", help="flow step (default 1e-4s)")
@@ -72,24 +70,16 @@ def _plot(path, profile, geometry, title):
 def run(args):
     from cli.errors import UsageError
     from cli.paths import output_file, plot_file
-    from cli.units import check_count, check_parameter, parse_quantity
+    from cli.units import check_count
     from problems.spiral_pump import PARAMETERS
+
+    from .._spiral_pump import operating_point
 
     if args.plot:
         args.plot = str(plot_file(args.plot))  # before the run
     if args.vtk:
         args.vtk = str(output_file(args.vtk, "--vtk", (".vtp", ".vtk"), default_suffix=".vtp"))
-    values = {
-        "particle_diameter": parse_quantity(args.particle_diameter, "length",
-                                            "--particle-diameter", positive=True),
-        "density": parse_quantity(args.density, "density", "--density", positive=True),
-        "speed": parse_quantity(args.speed, "frequency", "--speed", positive=True),
-        "flow_rate": parse_quantity(args.flow_rate, "flow_rate", "--flow-rate", positive=True),
-        "t_end": parse_quantity(args.t_end, "time", "--t-end", positive=True),
-        "dt": parse_quantity(args.dt, "time", "--dt", positive=True),
-    }
-    for name, value in values.items():
-        check_parameter(PARAMETERS[name], value, "--" + name.replace("_", "-"))
+    values = operating_point(args, (("t_end", "time"), ("dt", "time")))
     n = check_count(args.particles, PARAMETERS["particles"], "--particles")
     seed = check_count(args.seed, PARAMETERS["seed"], "--seed")
     steps = values["t_end"] / values["dt"]
