@@ -34,11 +34,17 @@ def test_surrogate_matches_fresh_full_model_runs():
             d = abs(math.log((rate + shift) / (s.impacts_per_particle + shift)))
             sigma = s.uncertainty_rel * max(s.impacts_per_particle, shift) \
                 / (s.impacts_per_particle + shift)
+            print(f"{p['particle_diameter'] * 1e3:.2f} mm {k}: impacts per particle full "
+                  f"{rate:.2f}, surrogate {s.impacts_per_particle:.2f} (ln error {d:.2f}, "
+                  f"sigma {sigma:.2f})")
             if d > 2 * sigma:
                 misses.append((p["particle_diameter"], k, "rate", rate, s.impacts_per_particle,
                                d, sigma))
             vn = full[f"normal_speed_{k}_m_per_s"]
             d = abs(math.log(vn / s.normal_speed_m_per_s))
+            print(f"{p['particle_diameter'] * 1e3:.2f} mm {k}: normal speed full {vn:.3f}, "
+                  f"surrogate {s.normal_speed_m_per_s:.3f} m/s (ln error {d:.2f}, sigma "
+                  f"{s.normal_speed_uncertainty_rel:.2f})")
             if d > 2 * s.normal_speed_uncertainty_rel:
                 misses.append((p["particle_diameter"], k, "v_n", vn, s.normal_speed_m_per_s, d,
                                s.normal_speed_uncertainty_rel))

@@ -132,6 +132,7 @@ def test_rom_imports_numpy_only(toy_artifacts):
         f"r = rom.focusing_length(0.3, 0.1, artifact={str(toy_artifacts['migration'])!r})\n"
         f"m = rom.migration_velocity(0.1, 0.05, 0.3, 0.1, artifact={str(toy_artifacts['migration'])!r})\n"
         f"p = rom.pump_flow_rate('peristaltic', 4e-6, 1.5e-6, 2.0, artifact={str(toy_artifacts['pump'])!r})\n"
+        "i = rom.impacts(1e-3, 1400.0, 50.0, 30 / 3600)\n"          # the shipped spiral-pump fit
         "bad = [m for m in sys.modules if m.split('.')[0] in "
         "('numba', 'sklearn', 'scipy', 'fullmodels', 'calibration', 'cli', 'pyamg', 'matplotlib')]\n"
         "print(bad)\n")
