@@ -9,7 +9,8 @@ evaluator that ``validate`` compares with fresh full-model runs -- all of them o
 import string.
 
 The physical campaigns (``migration``, ``pump-peristaltic``, ``pump-gear``) are registered by
-:mod:`calibration.campaign_migration` and :mod:`calibration.campaign_pumps` (see
+:mod:`calibration.campaign_migration`, :mod:`calibration.campaign_pumps`,
+:mod:`calibration.campaign_electrokinetic` and :mod:`calibration.campaign_inertia` (see
 docs/surrogates.md, "Plugging a full model in"). Extra modules that register campaigns on import
 can be named in ``$PARTROM_CAMPAIGN_PLUGINS`` (comma-separated); the tests use
 ``calibration.toy_models``. ``PARTROM_BUILTIN_CAMPAIGNS=0`` skips the physical campaigns (tests
@@ -24,7 +25,8 @@ BUILTIN_ENV = "PARTROM_BUILTIN_CAMPAIGNS"  # "0": do not register the physical c
 # modules (in calibration: fullmodels imports nothing of ours) that register the physical campaigns
 BUILTIN_PROVIDERS = ("calibration.campaign_migration", "calibration.campaign_pumps",
                      "calibration.campaign_electrokinetic", "calibration.campaign_mill",
-                     "calibration.campaign_spiral_pump")
+                     "calibration.campaign_spiral_pump",
+                     "calibration.campaign_inertia")
 
 
 class FitError(RuntimeError):

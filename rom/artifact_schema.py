@@ -45,6 +45,12 @@ KINDS = {
         "params": {"log_beta_range": "range", "log_ca_range": "range",
                    "beta_exponent": "number", "ca_exponent": "number"},
     },
+    "lift_surface": {
+        "domain": ("beta", "position"),
+        "arrays": {"terms": ("i", 2, 3), "coef_L": ("f", 1, None), "coef_v": ("f", 1, None)},
+        "optional": {},
+        "params": {"log_beta_range": "range"},
+    },
     "pump_correlation": {
         "domain": ("width_over_a",),
         "arrays": {"coef_Q_over_a3omega": ("f", 1, None)},
@@ -188,6 +194,14 @@ def check_arrays(meta, arrays, where):
         for d in ("particle_diameter", "density", "speed", "flow_rate"):
             if not meta["domain"][d]["lo"] > 0:
                 _fail(where, f"domain[{d!r}] must be positive (the inputs enter as logarithms)")
+    if meta["kind"] == "lift_surface":
+        t = arrays["terms"]
+        if not t.shape[0] == arrays["coef_L"].shape[0] == arrays["coef_v"].shape[0]:
+            _fail(where, f"{t.shape[0]} lift-surface terms but {arrays['coef_L'].shape[0]} / "
+                         f"{arrays['coef_v'].shape[0]} coefficients")
+        if np.any(t[:, 0] % 2 != 1) or np.any(t[:, 1] % 2 != 0):
+            _fail(where, "lift-surface terms must be odd in s (first column) and even in t "
+                         "(second)")
     if meta["kind"] == "pump_correlation":
         outputs = meta["params"].get("outputs")
         if outputs is not None and not (isinstance(outputs, list)

@@ -127,13 +127,16 @@ def unchecked():
                         {"mixed": MIXED_RATIO, "inertial": INERTIAL_RATIO})
 
 
-def inertia_check(v_y, beta, ca, reynolds_channel):
+def inertia_check(v_y, beta, ca, reynolds_channel, lift=None):
     """Compare the inertial lift with the deformability drift along the focusing path.
 
     ``v_y(y, z, beta, ca)``: the surface (e.g. ``SurfaceModel.v_y``), in units of ū, scalars
     ``beta``, ``ca``; ``reynolds_channel`` Re = ρūH/µ (None: no check). The path is the one
     L_focus integrates, (r, r) for r from 0.01 d to 0.9 d, here on a geometric grid of 161
     points. Where the drift vanishes on the path the ratio is infinite ("inertial").
+    ``lift(r, beta, re)``: the lift velocity per axis on the diagonal (default
+    :func:`lift_velocity_diagonal`, the Hood (2017) table; :mod:`rom.attractors` passes the
+    fitted FCM lift of the ``inertial-lift`` artifact).
     """
     if reynolds_channel is None:
         return unchecked()
@@ -145,7 +148,7 @@ def inertia_check(v_y, beta, ca, reynolds_channel):
     frac = np.geomspace(STOP_FRACTION, START_FRACTION, _PATH_POINTS)
     r = frac * d
     drift = np.abs(np.asarray(v_y(r, r, beta, ca), dtype=float))
-    lift = np.abs(lift_velocity_diagonal(r, beta, re))
+    lift = np.abs((lift or lift_velocity_diagonal)(r, beta, re))
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where(drift > 0, lift / drift, np.where(lift > 0, np.inf, 0.0))
     i = int(np.argmax(ratio))
