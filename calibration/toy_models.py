@@ -172,3 +172,38 @@ def build_toy_artifacts(out):
             raise RuntimeError(f"toy campaign {name} failed: {result.failures}")
         paths[key] = path
     return paths
+
+
+# -- a lift surface with known fixed points (tests of rom.attractors and partrom attractors) --
+LIFT_ROOT = 0.6            # face-centred root of the stand-in lift, fraction of d = (1 - beta)/2
+LIFT_K = 12.0
+# c_y(r, r) = r (3 - (3/0.36 + K) r²): the stand-in's diagonal root
+LIFT_DIAGONAL_ROOT = math.sqrt(3.0 / (3.0 / LIFT_ROOT ** 2 + LIFT_K))
+
+
+def lift_stand_in(beta, y, z):
+    """c_y = 3 s (1 - (s/0.6)²) - K s t² (s = y/d, t = z/d): outward inside s = 0.6 on the face
+    line, inward beyond (a face root at 0.6 d, stable along the line), pushed back to the line
+    across it (3 - 0.36 K < 0), a diagonal root at 0.384 d pushed away from the diagonal (a
+    saddle), the centre unstable: the pattern of the inertial lift in a square duct."""
+    d = available_distance(beta)
+    s, t = y / d, z / d
+    return 3.0 * s * (1.0 - (s / LIFT_ROOT) ** 2) - LIFT_K * s * t ** 2
+
+
+def build_lift_stand_in(out):
+    """An ``inertial-lift`` artifact fitted (exactly: a polynomial of the fitted degrees) to
+    :func:`lift_stand_in` for c_L and c_v alike, at three β; returns its JSON path."""
+    from .campaign import Record
+    from .campaign_inertia import lift_plan
+    from .fit_inertia import fit_campaign
+    from .registry import get
+
+    recs = []
+    for i, p in enumerate(lift_plan((0.15, 0.2, 0.3), 16, (0.3, 0.6, 0.9))):
+        cy, cz = lift_stand_in(p["beta"], p["y"], p["z"]), lift_stand_in(p["beta"], p["z"], p["y"])
+        recs.append(Record(key=f"k{i}", params=p, meta={"model": "inertial-lift",
+                                                         "model_version": "stand-in"},
+                           outputs={"c_L_y": cy, "c_L_z": cz, "c_v_y": cy, "c_v_z": cz}))
+    return fit_campaign(recs, out, get("inertial-lift"),
+                        surface={"degree_s": 3, "degree_t": 2, "degree_beta": 0})

@@ -17,11 +17,15 @@ bare numbers are SI). The published law 0.29/(beta^3 Ca_e) of Villone (2019) is 
 
 Inertia: the surface is inertialess. Every answer reports the channel Reynolds number
 Re = rho u H/eta (density --density, default 1000kg/m3) and Re_p = Re beta^2, and compares the
-leading-order inertial lift of a sphere in a square channel (Hood, Lee & Roper 2015) with the
-surface's deformability drift along the focusing path: ratio <= 0.1 regime 'deformability';
-0.1-1 'mixed' (warning on stderr); > 1 'inertial' (exit 3 unless --extrapolate). The ratio
-scales as rho G H^2/eta^2 and does not depend on the flow rate. The dimensionless form checks
-the regime only with --re.
+inertial lift of a sphere in a square channel with the surface's deformability drift along the
+focusing path: ratio <= 0.1 regime 'deformability'; 0.1-1 'mixed' (warning on stderr); > 1
+'inertial'. The ratio scales as rho G H^2/eta^2 and does not depend on the flow rate. The
+dimensionless form checks the regime only with --re.
+Where the shipped 'inertial-lift' artifact covers beta (0.15-0.3), the lift is that model's (the
+O(Re_p) lift of a rigid sphere from FCM Stokes fields), and the answer adds the attractors and
+the focusing length with both effects (deformability drift + lift; as partrom attractors); the
+inertial regime is then answered, not refused. Elsewhere the regime comes from the published
+leading-order table (Hood, Lee & Roper 2015) and 'inertial' exits 3 unless --extrapolate.
 
 Inverse mode: --target-length L with the dimensional inputs solves for the smallest mean velocity
 (or, with --solve-for shear-modulus, the largest shear modulus, i.e. the stiffest particle) that
@@ -100,14 +104,74 @@ def _power_law(art):
             "C_seed_form_p3_q1": seed.get("C")}
 
 
+def _lift(args, beta):
+    """The shipped inertial-lift artifact if it covers ``beta`` (else None: the inertia check
+    falls back to the published-table estimate of rom.inertia, with its refusal)."""
+    from rom.artifact import default_artifact
+    from rom.errors import ArtifactError
+
+    try:
+        lift = default_artifact("inertial-lift", kind="lift_surface")
+    except ArtifactError:   # absent (or refused): the estimate, as before the model existed
+        return None
+    dom = lift.domain["beta"]
+    return lift if dom["lo"] <= beta <= dom["hi"] else None
+
+
 def _forward(args, art, beta, ca, reynolds=None):
+    """(FocusingLength, law, Attractors or None): with a Reynolds number and a lift artifact
+    covering β, the regime, the attractors and the focusing length with both effects come from
+    rom.attractors (deformability drift + inertial lift), and the inertialess L_focus is no
+    longer refused in the inertial regime (the combined answer describes the particle there)."""
     import rom
 
-    r = D.call(args, rom.focusing_length, beta, ca, artifact=art, extrapolate=args.extrapolate,
-               reynolds=reynolds)
+    lift = None if reynolds is None else _lift(args, beta)
+    if lift is None:
+        r = D.call(args, rom.focusing_length, beta, ca, artifact=art,
+                   extrapolate=args.extrapolate, reynolds=reynolds)
+        combined = None
+    else:
+        from rom.attractors import attractors
+
+        r = D.call(args, rom.focusing_length, beta, ca, artifact=art,
+                   extrapolate=args.extrapolate)
+        combined = D.call(args, attractors, beta, ca, reynolds, migration_artifact=art,
+                          lift_artifact=lift, extrapolate=args.extrapolate)
+        r = r._replace(inertia=combined.inertia)
+        from .attractors import warn_reynolds
+
+        warn_reynolds(combined)
     D.require_finite("L_focus", r.L_over_H, r.T_over_H_per_u)
     law = float(rom.focusing_length_law(beta, ca))
-    return r, law
+    return r, law, combined
+
+
+def _combined_fields(a, H=None):
+    """The keys the combined model adds to focus (its own keys stay the inertialess surface's)."""
+    if a is None:
+        return {"regime_model": "estimate (Hood 2017 table, rigid sphere)"}
+    from .attractors import answer_fields
+
+    f = answer_fields(a)
+    out = {"regime_model": "deformability drift + FCM inertial lift (rom.attractors)",
+           "attractors": f["attractors"], "focus_reached": f["focus_reached"],
+           "L_focus_with_inertia_over_H": f["L_focus_over_H"],
+           "T_focus_with_inertia_over_H_per_u": f["T_focus_over_H_per_u"],
+           "coupling_Re_p_Ca_e": f["coupling_Re_p_Ca_e"],
+           "reynolds_extrapolated": f["reynolds_extrapolated"],
+           "lift_artifact": f["artifacts"]["inertial-lift"]}
+    if H is not None:
+        out["L_focus_with_inertia_m"] = f["L_focus_over_H"] * H
+    return out
+
+
+def _combined_lines(a, H=None):
+    if a is None:
+        return []
+    from .attractors import answer_lines
+
+    return ["with inertia (deformability drift + inertial lift):",
+            *["  " + ln for ln in answer_lines(a, H)]]
 
 
 def _lengths(r, H=None):
@@ -137,7 +201,7 @@ def run(args):
         ca = parse_parameter(args.ca, "--ca", PARAMETERS["ca"])
         re = None if args.re is None else parse_number(args.re, "--re", 0.0, None)
         art = D.load(args, "migration", "migration_surface")
-        r, law = _forward(args, art, beta, ca, reynolds=re)
+        r, law, combined = _forward(args, art, beta, ca, reynolds=re)
         from ..numbers import relative
 
         return D.emit(args, {
@@ -145,11 +209,11 @@ def run(args):
             "T_focus_over_H_per_u": r.T_over_H_per_u, "transit_time_s": None,
             "uncertainty_rel": r.uncertainty_rel, "law_0p29": law, "artifact": r.artifact,
             "method": r.method, "power_law_fit": _power_law(art),
-            **D.inertia_fields(r.inertia),
+            **D.inertia_fields(r.inertia), **_combined_fields(combined),
         }, [f"beta = {beta:.4g}, Ca_e = {ca:.4g}",
             _lengths(r),
             f"T_focus = {relative(r.T_over_H_per_u, r.uncertainty_rel, 'H/u')}",
-            *D.inertia_lines(r.inertia),
+            *D.inertia_lines(r.inertia), *_combined_lines(combined),
             f"Villone (2019) law 0.29/(beta^3 Ca_e) = {D.fmt(law)} H",
             f"artifact {r.artifact}"])
     if not dims_given:
@@ -161,7 +225,7 @@ def run(args):
     rho = D.density(args)
     ca = eta * u / (H * G)
     art = D.load(args, "migration", "migration_surface")
-    r, law = _forward(args, art, beta, ca, reynolds=_reynolds(rho, u, H, eta))
+    r, law, combined = _forward(args, art, beta, ca, reynolds=_reynolds(rho, u, H, eta))
     L_m = r.L_over_H * H
     t_s = r.T_over_H_per_u * H / u
     from ..numbers import relative
@@ -174,11 +238,11 @@ def run(args):
         "inputs_si": {"height_m": H, "diameter_m": Dp, "shear_modulus_Pa": G,
                       "viscosity_Pa_s": eta, "mean_velocity_m_per_s": u,
                       "flow_rate_m3_per_s": u * H * H, "density_kg_per_m3": rho},
-        **D.inertia_fields(r.inertia, rho),
+        **D.inertia_fields(r.inertia, rho), **_combined_fields(combined, H),
     }, [f"beta = D/H = {beta:.4g}, Ca_e = eta u/(H G) = {ca:.4g}",
         _lengths(r, H),
         f"transit time = {relative(t_s, r.uncertainty_rel, 's')}",
-        *D.inertia_lines(r.inertia, rho),
+        *D.inertia_lines(r.inertia, rho), *_combined_lines(combined, H),
         f"Villone (2019) law 0.29/(beta^3 Ca_e) = {D.fmt(law * H, 'm')}",
         f"artifact {r.artifact}"])
 
@@ -236,14 +300,14 @@ def _inverse(args):
         line = (f"shear modulus <= {relative(G, unc, 'Pa')} (softer particles focus faster) focuses "
                 f"within {D.fmt(Lt, 'm')}")
     # the answer's own Reynolds number: refused (exit 3) if inertial, unless --extrapolate
-    r, law = _forward(args, art, beta, ca, reynolds=_reynolds(rho, u, H, eta))
+    r, law, combined = _forward(args, art, beta, ca, reynolds=_reynolds(rho, u, H, eta))
     return D.emit(args, {
         "solve_for": args.solve_for, "target_length_m": Lt, **solved,
         "beta": beta, "ca": ca, "L_focus_over_H": r.L_over_H, "L_focus_m": r.L_over_H * H,
         "T_focus_over_H_per_u": r.T_over_H_per_u, "transit_time_s": r.T_over_H_per_u * H / u,
         "uncertainty_rel": r.uncertainty_rel, "law_0p29": law, "law_0p29_m": law * H,
         "artifact": r.artifact, "method": r.method,
-        **D.inertia_fields(r.inertia, rho),
+        **D.inertia_fields(r.inertia, rho), **_combined_fields(combined, H),
     }, [line, f"at beta = {beta:.4g}, Ca_e = {ca:.4g}: {_lengths(r, H)}",
-        *D.inertia_lines(r.inertia, rho),
+        *D.inertia_lines(r.inertia, rho), *_combined_lines(combined, H),
         f"Villone (2019) law 0.29/(beta^3 Ca_e) = {D.fmt(law * H, 'm')}", f"artifact {r.artifact}"])

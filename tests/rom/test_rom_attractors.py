@@ -11,42 +11,15 @@ surface fitted to a synthetic stand-in with a known root (the full model takes 1
 import numpy as np
 import pytest
 
-from calibration import registry
-from calibration.campaign import Record
-from calibration.campaign_inertia import lift_plan
-from calibration.fit_inertia import fit_campaign
-
-ROOT = 0.6
-
-
-K = 12.0
-DIAGONAL_ROOT = (3.0 / (3.0 / ROOT ** 2 + K)) ** 0.5      # c_y(r, r) = r (3 - (3/0.36 + K) r²)
-
-
-def stand_in(beta, y, z):
-    """c_y = 3 s (1 - (s/0.6)²) - K s t²: outward inside s = 0.6 on the face line, inward beyond
-    (a face root at 0.6 d, stable along the line), pushed back to the line across it
-    (3 - 0.36 K < 0), a root on the diagonal at 0.384 d pushed away from the diagonal (a saddle),
-    the centre unstable: the pattern of the inertial lift in a square duct."""
-    d = 0.5 * (1.0 - beta)
-    s, t = y / d, z / d
-    return 3.0 * s * (1.0 - (s / ROOT) ** 2) - K * s * t ** 2
+from calibration.toy_models import LIFT_DIAGONAL_ROOT as DIAGONAL_ROOT, LIFT_ROOT as ROOT
+from calibration.toy_models import build_lift_stand_in
 
 
 @pytest.fixture(scope="module")
 def lift(tmp_path_factory):
     from rom.artifact import load_artifact
 
-    recs = []
-    for i, p in enumerate(lift_plan((0.15, 0.2, 0.3), 16, (0.3, 0.6, 0.9))):
-        cy, cz = stand_in(p["beta"], p["y"], p["z"]), stand_in(p["beta"], p["z"], p["y"])
-        recs.append(Record(key=f"k{i}", params=p, meta={"model": "inertial-lift",
-                                                         "model_version": "test"},
-                           outputs={"c_L_y": cy, "c_L_z": cz, "c_v_y": cy, "c_v_z": cz}))
-    out = tmp_path_factory.mktemp("lift")
-    path = fit_campaign(recs, out, registry.get("inertial-lift"),
-                        surface={"degree_s": 3, "degree_t": 2, "degree_beta": 0})
-    return load_artifact(path, kind="lift_surface")
+    return load_artifact(build_lift_stand_in(tmp_path_factory.mktemp("lift")), kind="lift_surface")
 
 
 def test_without_inertia_the_centre_attracts_and_L_is_the_surface_s(lift):
