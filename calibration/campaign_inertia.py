@@ -29,7 +29,7 @@ POSITION_MAX = 0.9          # of the available distance d: the focusing path sta
 DOMAIN = Domain.of(Dimension("beta", *PARAMETERS["beta"].validated))
 LINE_FRACTIONS = (0.15, 0.3, 0.45, 0.6, 0.75, 0.9)
 QUICK = ((0.2, 0.3), 8, (0.3, 0.6, 0.9))
-DEFAULT = ((0.15, 0.175, 0.2, 0.25, 0.3), 16, LINE_FRACTIONS)
+DEFAULT = ((0.15, 0.2, 0.25, 0.3), 16, LINE_FRACTIONS)
 
 
 def available_distance(beta):
@@ -79,7 +79,7 @@ def register_inertia():
                # degrees chosen by the K-fold cross-validation among the candidates of
                # docs/inertia.md ("The lift surface")
                "default": PlanChoice(lambda: lift_plan(*DEFAULT), RESOLUTION,
-                                     "5 beta x (16 Sobol' + 6 face-line + 6 diagonal positions)")},
+                                     "4 beta x (16 Sobol' + 6 face-line + 6 diagonal positions)")},
         fitter=fit_campaign, surrogate=surrogate,
         holdout=lambda n, seed: holdout_points(n, seed),
         compare=("c_L_y", "c_L_z"), artifact_name="inertial-lift",

@@ -202,15 +202,8 @@ def attractor_figure(mig, lift, a):
             ax.plot([y], [z], "o", ms=9, mec="k", mfc="tab:red" if p.stable else "none",
                     mew=1.5, label=None if lab in labelled else lab)
             labelled.add(lab)
-    ax.add_patch(plt.Rectangle((-0.5, -0.5), 1, 1, fill=False, lw=1.5, label="channel wall"))
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=7,
-              facecolor="0.75")
-    ax.set_aspect("equal")
-    ax.set_xlim(-0.5, 0.5)
-    ax.set_ylim(-0.5, 0.5)
-    ax.set_xlabel("y / H")
-    ax.set_ylabel("z / H")
-    ax.set_title(f"beta = {a.beta:.3g}, Ca_e = {a.ca:.3g}, Re = {a.reynolds_channel:.3g}",
-                 fontsize=9)
-    fig.tight_layout()
+    from .migration_velocity import finish_cross_section
+
+    finish_cross_section(fig, ax, f"beta = {a.beta:.3g}, Ca_e = {a.ca:.3g}, "
+                                  f"Re = {a.reynolds_channel:.3g}")
     return fig

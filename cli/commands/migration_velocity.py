@@ -124,6 +124,16 @@ def surface_figure(art, beta, ca, y0, z0):
             label=f"queried point ({y0:.3g}, {z0:.3g})", zorder=5)
     ax.add_patch(plt.Rectangle((-d, -d), 2 * d, 2 * d, fill=False, lw=0.8, ls="--",
                                label="available region (centre)"))
+    finish_cross_section(fig, ax, f"beta = {beta:.3g}, Ca_e = {ca:.3g}   [{art.id}]")
+    return fig
+
+
+def finish_cross_section(fig, ax, title):
+    """The channel wall, the legend below the axes, equal axes over the square's section
+    [-1/2, 1/2]² in units of H, the title (the cross-section plots of migration-velocity and
+    attractors)."""
+    import matplotlib.pyplot as plt
+
     ax.add_patch(plt.Rectangle((-0.5, -0.5), 1, 1, fill=False, lw=1.5, label="channel wall"))
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=7,
               facecolor="0.75")
@@ -132,6 +142,5 @@ def surface_figure(art, beta, ca, y0, z0):
     ax.set_ylim(-0.5, 0.5)
     ax.set_xlabel("y / H")
     ax.set_ylabel("z / H")
-    ax.set_title(f"beta = {beta:.3g}, Ca_e = {ca:.3g}   [{art.id}]", fontsize=9)
+    ax.set_title(title, fontsize=9)
     fig.tight_layout()
-    return fig

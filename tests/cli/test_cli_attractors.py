@@ -81,17 +81,10 @@ def test_plot_is_written(lift, tmp_path):
 
 def test_query_path_imports_no_solver_or_learner(lift):
     """The attractors query must not load numba, scikit-learn, scipy or the full models."""
-    code = ("import sys, io, contextlib\nfrom cli.main import main\n"
-            "with contextlib.redirect_stdout(io.StringIO()):\n"
-            f"    main(['attractors', '--beta', '0.2', '--ca', '0.01', '--re', '20', "
-            f"'--lift-artifact', {lift!r}, '--json'])\n"
-            "bad = [m for m in sys.modules if m.split('.')[0] in "
-            "('numba', 'sklearn', 'scipy', 'fullmodels', 'calibration', 'pyamg', 'matplotlib')]\n"
-            "print(bad)\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
-                         timeout=120)
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.strip().splitlines()[-1] == "[]"
+    from inprocess_cli import heavy_imports_of
+
+    assert heavy_imports_of(["attractors", "--beta", "0.2", "--ca", "0.01", "--re", "20",
+                             "--lift-artifact", lift, "--json"]) == "[]"
 
 
 @pytest.fixture(scope="module")
