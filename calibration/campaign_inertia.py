@@ -11,9 +11,10 @@ plans keep 0 <= z <= y <= 0.9 d, d = (1 - β)/2 (the other seven eighths of the 
 the square's symmetries, which the fit builds in), with extra points on the face-centred line
 z = 0 and on the diagonal y = z, where the equilibria lie and the focusing path runs.
 
-Cost (bench/inertia.py; docs/inertia.md): one point takes ~1 s (β = 0.3, 10 cells per side) to
-~12 s (β = 0.15, 20 cells) on one idle core; the default plan (5 β × 28 positions) about
-15 CPU minutes, the quick plan (2 β × 14) about 2.
+Cost (bench/inertia.py; docs/inertia.md): one point takes ~1.5 s (β = 0.3, 10 cells per side) to
+~12 s (β = 0.15, 20 cells) on one idle core, 11–56 s on the loaded machine the default plan was
+run on (load average 7–13 on 2 cores); the default plan (4 β × 28 positions) took 929 s with two
+workers there (2915 s of point wall time); the quick plan (2 β × 14) is a subset of it.
 """
 import numpy as np
 
@@ -75,11 +76,15 @@ def register_inertia():
     return register(CampaignSpec(
         name="inertial-lift", model=MODEL, domain=DOMAIN,
         plans={"quick": PlanChoice(lambda: lift_plan(*QUICK), RESOLUTION,
-                                   "2 beta x (8 Sobol' + 3 face-line + 3 diagonal positions)"),
-               # degrees chosen by the K-fold cross-validation among the candidates of
-               # docs/inertia.md ("The lift surface")
+                                   "2 beta x (8 Sobol' + 3 face-line + 3 diagonal positions)",
+                                   fit_hyper={"surface": {"degree_s": 7, "degree_t": 4,
+                                                          "degree_beta": 1}}),
+               # degrees chosen by the K-fold cross-validation among 19 candidates
+               # (docs/inertia.md, "The lift surface"): the lowest held-out error of c_v
                "default": PlanChoice(lambda: lift_plan(*DEFAULT), RESOLUTION,
-                                     "4 beta x (16 Sobol' + 6 face-line + 6 diagonal positions)")},
+                                     "4 beta x (16 Sobol' + 6 face-line + 6 diagonal positions)",
+                                     fit_hyper={"surface": {"degree_s": 7, "degree_t": 4,
+                                                            "degree_beta": 2}})},
         fitter=fit_campaign, surrogate=surrogate,
         holdout=lambda n, seed: holdout_points(n, seed),
         compare=("c_L_y", "c_L_z"), artifact_name="inertial-lift",

@@ -141,6 +141,15 @@ def _forward(args, art, beta, ca, reynolds=None):
         from .attractors import warn_reynolds
 
         warn_reynolds(combined)
+        chk = combined.inertia
+        if chk.regime == "mixed":
+            import sys
+
+            print(f"partrom: warning: the inertial lift reaches "
+                  f"{chk.inertial_to_deformability_ratio:.3g} times the deformability drift on "
+                  f"the focusing path (mixed regime, above {chk.thresholds['mixed']:g}): the "
+                  f"inertialess L_focus is less certain than its error bar; the length with "
+                  f"inertia includes the lift", file=sys.stderr)
     D.require_finite("L_focus", r.L_over_H, r.T_over_H_per_u)
     law = float(rom.focusing_length_law(beta, ca))
     return r, law, combined

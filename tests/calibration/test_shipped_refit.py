@@ -149,3 +149,16 @@ def test_shipped_spiral_pump_artifact_is_the_refit_of_its_kept_records(tmp_path)
     assert summary["model_version"] == meta["model_version"] == "spiral-pump-1.0.0"
     _same_arrays_to_round_off(path.with_suffix(".npz"), SHIPPED / "spiral-pump.npz")
     _same_to_round_off(meta, json.loads(path.read_text()))
+
+
+def test_shipped_inertial_lift_artifact_is_the_refit_of_its_kept_records(tmp_path):
+    """rom/artifacts/inertial-lift.* from campaigns/inertial-lift-default (the 112 records of
+    `partrom calibrate inertial-lift --plan default`), to round-off, the same way."""
+    kept = REPO / "campaigns" / "inertial-lift-default"
+    meta, summary, out = _refit_as_shipped("inertial-lift", kept, tmp_path)
+    path = Path(summary["artifact"])
+    assert summary["model_version"] == meta["model_version"] and summary["refit"] is True
+    assert sorted(p.name for p in (out / "records").iterdir()) == \
+        sorted(p.name for p in (kept / "records").iterdir())  # nothing re-keyed or added
+    _same_arrays_to_round_off(path.with_suffix(".npz"), SHIPPED / "inertial-lift.npz")
+    _same_to_round_off(meta, json.loads(path.read_text()))

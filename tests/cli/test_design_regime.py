@@ -33,23 +33,42 @@ QUICK_START = ["focus", "--height", "50um", "--diameter", "10um", "--shear-modul
 
 @pytest.mark.parametrize("argv,re", [(WATER_QUICK, 33.3), (WATER_USAGE, 100.0),
                                      (WATER_INVERSE, 382.0)])
-def test_former_readme_examples_are_refused_as_inertial(argv, re):
+def test_former_readme_examples_are_answered_with_both_effects(argv, re):
+    """β = 0.2 and 0.3 lie inside the shipped inertial-lift surface: the inertial regime is
+    answered by the combined model (drift + lift), the centre is unstable (off-axis focusing),
+    and Re above the O(Re) theory's range is said on stderr."""
+    p = partrom(*argv, "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["regime"] == "inertial" and out["regime_model"].startswith("deformability drift")
+    assert out["reynolds_channel"] == pytest.approx(re, rel=2e-3)
+    assert out["inertial_to_deformability_ratio"] > 10
+    assert out["density_kg_per_m3"] == 1000.0
+    assert out["attractors"][0]["kind"] == "centre" and not out["attractors"][0]["stable"]
+    assert out["focus_reached"]["kind"] in ("face", "diagonal")
+    assert out["L_focus_with_inertia_over_H"] > 0 and out["reynolds_extrapolated"] is True
+    assert "above the O(Re) lift theory's range" in p.stderr
+
+
+def test_outside_the_lift_surface_the_estimate_still_refuses_the_inertial_regime():
+    """β = 0.12 (6 um in 50 um) is outside the lift surface (0.15-0.3): the regime comes from
+    the published-table estimate and 'inertial' exits 3 unless --extrapolate."""
+    argv = ["focus", "--height", "50um", "--diameter", "6um", "--shear-modulus", "1kPa",
+            "--viscosity", "1mPa.s", "--flow-rate", "100uL/min"]
     p = partrom(*argv, "--json")
     assert p.returncode == 3, p.stderr
     out = json.loads(p.stdout)                      # one object: the error and the numbers
     assert out["exit_code"] == 3 and out["regime"] == "inertial"
-    assert out["reynolds_channel"] == pytest.approx(re, rel=2e-3)
+    assert out["reynolds_channel"] == pytest.approx(33.3, rel=2e-3)
     assert out["inertial_to_deformability_ratio"] > 10
-    assert out["density_kg_per_m3"] == 1000.0
     line = p.stderr.strip().splitlines()
     assert len(line) == 1 and "Re = " in line[0] and "threshold 1" in line[0]
     assert f"{out['inertial_to_deformability_ratio']:.3g}" in line[0]
-    # --extrapolate answers, says so, and the inverse reports the Re of its answer
     p = partrom(*argv, "--json", "--extrapolate")
     assert p.returncode == 0 and "inertial regime" in p.stderr
     out = json.loads(p.stdout)
     assert out["regime"] == "inertial" and out["extrapolated"] is True
-    assert out["reynolds_channel"] == pytest.approx(re, rel=2e-3)
+    assert out["regime_model"].startswith("estimate")
 
 
 def test_quick_start_is_inside_the_regime_and_states_the_density():
@@ -83,8 +102,9 @@ def test_dimensionless_forms_take_re_or_say_unchecked():
 
 
 def test_mixed_regime_warns_once_on_stderr():
-    # ratio ~ 0.3 Re/0.05 at beta = 0.3, Ca_e = 0.1 (test_design_regime scales it): Re = 1
-    p = partrom("focus", "--beta", "0.3", "--ca", "0.1", "--re", "1", "--json")
+    # the FCM lift of the shipped inertial-lift surface against the drift at beta = 0.3,
+    # Ca_e = 0.05: ratio ~ 0.2 at Re = 1 (0.096 at Ca_e = 0.1)
+    p = partrom("focus", "--beta", "0.3", "--ca", "0.05", "--re", "1", "--json")
     assert p.returncode == 0
     out = json.loads(p.stdout)
     assert out["regime"] == "mixed" and 0.1 < out["inertial_to_deformability_ratio"] <= 1
