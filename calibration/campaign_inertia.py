@@ -11,10 +11,10 @@ plans keep 0 <= z <= y <= 0.9 d, d = (1 - β)/2 (the other seven eighths of the 
 the square's symmetries, which the fit builds in), with extra points on the face-centred line
 z = 0 and on the diagonal y = z, where the equilibria lie and the focusing path runs.
 
-Cost (bench/inertia.py; docs/inertia.md): one point takes ~1.5 s (β = 0.3, 10 cells per side) to
-~12 s (β = 0.15, 20 cells) on one idle core, 11–56 s on the loaded machine the default plan was
-run on (load average 7–13 on 2 cores); the default plan (4 β × 28 positions) took 929 s with two
-workers there (2915 s of point wall time); the quick plan (2 β × 14) is a subset of it.
+Cost (bench/inertia.py; docs/inertia.md): a point took 11–56 s (β = 0.3 to 0.15, 10 to 20 cells
+per side) on the loaded machine the default plan was run on (load average 7–13 on 2 cores), 8.6 s
+at β = 0.2 at load 1.4; the default plan (4 β × 28 positions) took 929 s with two workers there
+(2915 s of point wall time); the quick plan (2 β × 14) is a subset of it.
 """
 import numpy as np
 
