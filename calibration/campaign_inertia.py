@@ -89,8 +89,9 @@ def register_inertia():
         holdout=lambda n, seed: holdout_points(n, seed),
         compare=("c_L_y", "c_L_z"), artifact_name="inertial-lift",
         tolerance_key="c_L_cv_rmse", tolerance_factor=2.0,
-        # the lift crosses zero: errors are absolute, relative to the RMS |c_L| of the data
-        error_scale=lambda art: float(art.fit_errors["c_L_rms"]),
+        # the lift crosses zero: errors are absolute (scale 1), like the tolerance they are
+        # compared with (2 x the held-out RMS of |delta c_L|)
+        error_scale=lambda art: 1.0,
         description="O(Re_p) lift coefficients c_L, c_v(beta, y, z) of a rigid sphere in a "
                     "square duct, Hood, Lee & Roper (2015)"),
         replace=True)

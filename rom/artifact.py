@@ -123,6 +123,14 @@ class Artifact:
     def __repr__(self):
         return f"Artifact({self.id!r}, kind={self.kind!r}, path={self.path!r})"
 
+    def evaluator(self, key, build):
+        """``build(self)`` once per artifact and key (an evaluator built from the arrays, e.g.
+        the migration surface's dense coefficient table), then the same object."""
+        cache = self.__dict__.setdefault("_evaluators", {})
+        if key not in cache:
+            cache[key] = build(self)
+        return cache[key]
+
     @property
     def name(self):
         return self.meta["name"]

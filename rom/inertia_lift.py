@@ -1,5 +1,5 @@
 """The fitted O(Re_p) lift surfaces of a rigid sphere in a square channel (kind ``"lift_surface"``;
-fitted by :func:`calibration.fit_inertia.fit_lift_surface` from the ``inertial-lift`` campaign).
+fitted by :class:`calibration.fit_inertia.LiftSurfaceFit` from the ``inertial-lift`` campaign).
 
 Surface form. Lengths in units of the channel side H; with d = (1 - β)/2, s = y/d, t = z/d and
 u = unit(ln β) (the affine map of the artifact's ln β range to [-1, 1]):
@@ -62,11 +62,7 @@ class LiftSurface:
 
 def lift_surface(art):
     """The :class:`LiftSurface` of ``art`` (built once per artifact)."""
-    m = getattr(art, "_lift_surface", None)
-    if m is None:
-        m = LiftSurface.from_artifact(art)
-        object.__setattr__(art, "_lift_surface", m)
-    return m
+    return art.evaluator("lift_surface", LiftSurface.from_artifact)
 
 
 def lift_coefficients(y, z, beta, artifact=None, extrapolate=False):

@@ -184,11 +184,7 @@ def _check_params(beta, ca):
 
 
 def _surface(art):
-    m = getattr(art, "_surface_model", None)
-    if m is None:
-        m = SurfaceModel.from_artifact(art)
-        object.__setattr__(art, "_surface_model", m)
-    return m
+    return art.evaluator("migration_surface", SurfaceModel.from_artifact)
 
 
 def _inertia(art, beta, ca, reynolds, extrapolate):

@@ -27,7 +27,7 @@ EPILOG = """examples:
 def add_args(p):
     p.add_argument("name", metavar="NAME", help="campaign name (migration, pump-peristaltic, "
                    "pump-gear, electrokinetic, mill, "
-                   "spiral-pump)")
+                   "spiral-pump, inertial-lift)")
     p.add_argument("--plan", choices=("quick", "default"), default="quick",
                    help="sampling plan (default: quick)")
     p.add_argument("--out", metavar="DIR", required=True, help="campaign directory")
