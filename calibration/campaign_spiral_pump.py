@@ -12,8 +12,7 @@ The model's contract (Shi et al. 2025; docs/machines.md)::
 Every point carries its own ``particles`` (:data:`PARTICLES`) and ``seed``, so its record is
 deterministic and keyed by both. The default plan: the seed's four sizes (0.5, 1, 1.5, 2 mm
 rubber, 1400 kg/m3) at the design point (3000 rpm, 30 m3/h) with seed 1 (the study of
-docs/machines.md) and 16 scrambled Sobol' points of the box with seeds 101-116, less the one the
-full model stops at (:data:`FAILING_SEEDS`); at 40 particles a point costs 25-570 s on one core
+docs/machines.md) and 16 scrambled Sobol' points of the box with seeds 101-116; at 40 particles a point costs 25-570 s on one core
 (the small particles the most), the plan ~15 CPU min on an idle core (30 min of wall time with
 two workers on the loaded machine). The quick plan is its first four points.
 """
@@ -38,16 +37,8 @@ def _with_runs(points, first_seed):
     return [{**p, "particles": PARTICLES, "seed": first_seed + i} for i, p in enumerate(points)]
 
 
-# Sobol' points the full model cannot run yet, by their seed: 115 (0.61 mm, 1231 kg/m3,
-# 3037 rpm, 26.1 m3/h) stops at t = 0.031 s, where a particle touches more separate faces of a
-# blade row or hub at once than the wall's contact slots (max_contacts = 4 and 3). Raising the
-# slots changes the model (a new version, every record recomputed): left out until then.
-FAILING_SEEDS = (115,)
-
-
 def default_points():
-    return ANCHORS + [p for p in _with_runs(sobol(DOMAIN, 16, seed=5), 101)
-                      if p["seed"] not in FAILING_SEEDS]
+    return ANCHORS + _with_runs(sobol(DOMAIN, 16, seed=5), 101)
 
 
 def holdout_points(n, seed=0):
@@ -61,7 +52,7 @@ def register_spiral_pump():
         plans={"quick": PlanChoice(lambda: list(ANCHORS), None,
                                    "the seed's four sizes at the design point"),
                "default": PlanChoice(default_points, None,
-                                     "the seed's four sizes at the design point + 15 of 16 "
+                                     "the seed's four sizes at the design point + 16 "
                                      "Sobol' points, 40 particles each (~15 CPU min)")},
         fitter=fit_campaign, surrogate=surrogate, holdout=holdout_points,
         compare=("impacts_per_particle_impeller", "impacts_per_particle_guide"),

@@ -427,19 +427,23 @@ def walls(flow=PassageFlow(), contact_rotor=None, contact_stator=None):
     rot = contact_rotor or C.WallContact()
     sta = contact_stator or C.WallContact()
     out = []
+    # contact slots: a particle at a blade corner touches side, edge and tip faces at once (3)
+    # and a grazing fourth; a small particle (0.61 mm, 3037 rpm, 26.1 m3/h) wedged at a root
+    # touched five faces of a blade row or four of a hub, so two slots more than that (the
+    # slots only size the contact arrays: runs that fitted the old ones are bit-identical)
+    blade_slots, hub_slots = 6, 5
     for name, kind, stage, z0, z1 in g.regions():
         if kind == "impeller":
-            # a particle at a blade corner touches side, edge and tip faces at once (3) and a
-            # grazing fourth: one slot more than the default
             out.append(C.TriangleSurface(impeller_blade(g, stage), f"{name}-blades", rot,
                                          sectors=g.impeller_blades, omega=flow.omega,
-                                         max_contacts=4))
+                                         max_contacts=blade_slots))
             out.append(C.TriangleSurface(hub_surface(g, z0, z1), f"{name}-hub", rot,
-                                         omega=flow.omega))
+                                         omega=flow.omega, max_contacts=hub_slots))
         else:
             out.append(C.TriangleSurface(guide_vane(g, stage), f"{name}-blades", sta,
-                                         sectors=g.guide_blades, max_contacts=4))
-            out.append(C.TriangleSurface(hub_surface(g, z0, z1), f"{name}-hub", sta))
+                                         sectors=g.guide_blades, max_contacts=blade_slots))
+            out.append(C.TriangleSurface(hub_surface(g, z0, z1), f"{name}-hub", sta,
+                                         max_contacts=hub_slots))
     out.append(C.Cylinder((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), g.casing_radius, True, 0.0,
                           "casing", sta))
     return out
