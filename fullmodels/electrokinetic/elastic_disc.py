@@ -22,8 +22,9 @@ residual-form DEP force, the lagged fluid traction), and it is removed before th
 equilibrium under finite rotations, and Newton stalled on one (a campaign point, G = 16 Pa).
 
 Newton's method with the exact tangent and a backtracking line search; if it does not converge
-from the given start, the load is ramped up in ``RAMP`` steps from the undeformed disc; it raises
-if that does not converge either.
+from the given start, the load is ramped up in ``RAMP`` steps from the undeformed disc, and if
+that fails too (after a warm start) Newton restarts from the undeformed disc at the full load; it
+raises if that does not converge either.
 
 Small-deformation check (tests): a pressure p2 cos 2Theta on a disc of radius a moves its surface
 radially by u_r = -(p2 a / 3G) cos 2Theta (plane-strain incompressible elasticity, Airy function
@@ -261,15 +262,38 @@ class NeoHookeanDisc:
             # nothing but a net force and torque: the free disc stays undeformed
             u, p, lam, it = np.zeros(nu), np.zeros(n_p), np.zeros(3), 0
         else:
-            try:
-                u, p, lam, it = newton(u, p, lam, f_ext)
-            except RuntimeError:
-                # continuation: the load in RAMP steps from the undeformed disc, each step's
-                # solution the next one's start (a dead load on a strongly deformed disc can be
-                # out of Newton's reach from a distant guess)
-                u, p, lam, it = np.zeros(nu), np.zeros(n_p), np.zeros(3), 0
-                for k in range(1, RAMP + 1):
-                    u, p, lam, n = newton(u, p, lam, f_ext * (k / RAMP))
-                    it += n
+            u, p, lam, it = self._first_converged(newton, f_ext, (u, p, lam), initial is not None)
         bd = np.column_stack([u[self._bx], u[self._by]])
         return DiscShape(u, p, self._theta.copy(), bd, it, imbalance)
+
+    @staticmethod
+    def _first_converged(newton, f_ext, start, warm):
+        """Newton from the given start; else a load continuation from the undeformed disc (RAMP
+        steps, each solution the next one's start); else, after a warm start, Newton from the
+        undeformed disc at the full load (tried last, so that every solve the earlier versions
+        finished takes the same path). A start near the solution is not always inside Newton's
+        basin: at a campaign point (G = 16.9 Pa, r_p = 8.26 um) Newton from the shape loop's
+        previous iterate, 2.5 % of R from the solution, and the continuation's last step, from the
+        7/8-load shape, both stalled at a residual of ~6e-4 of the load (the full Newton step left
+        the region where the linearisation holds and the backtracking shrank it to nothing),
+        while Newton from the undeformed disc converged in 6 iterations
+        (tests/fullmodels/electrokinetic/test_ek_elastic_disc.py keeps that load)."""
+        nu, n_p = len(start[0]), len(start[1])
+        zero = (np.zeros(nu), np.zeros(n_p), np.zeros(3))
+        try:
+            return newton(*start, f_ext)
+        except RuntimeError as exc:
+            failure = exc
+        try:
+            # a dead load on a strongly deformed disc can be out of Newton's reach from a
+            # distant guess: continuation
+            (u, p, lam), it = zero, 0
+            for k in range(1, RAMP + 1):
+                u, p, lam, n = newton(u, p, lam, f_ext * (k / RAMP))
+                it += n
+            return u, p, lam, it
+        except RuntimeError as exc:
+            failure = exc
+        if warm:
+            return newton(*zero, f_ext)
+        raise failure

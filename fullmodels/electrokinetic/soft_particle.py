@@ -131,6 +131,32 @@ def load_from_points(hole, points, forces, modes=MODES):
     return SurfaceLoad.from_point_forces(np.mod(theta, 2 * np.pi), forces, modes)
 
 
+def _elastic_shape(disc, load, previous_load, previous_shape):
+    """The disc's equilibrium under ``load``, warm-started from the previous shape; if Newton
+    fails there, under ``previous_load + w (load - previous_load)`` for w = 1/2, then 1/4 (from no
+    load at the first iteration): an under-relaxed step of the shape loop, whose fixed point is the
+    same. Why: the dead-load problem the loop solves at each iterate can lose uniqueness. At a
+    campaign point (G = 16.9 Pa, r_p = 8.26 um) the lowest eigenvalue of the disc's constrained
+    tangent, followed along the iterate's load from zero, fell 8-fold between 0.9 and 0.99 of it
+    and crossed zero near 1.0 (near 0.95 on a disc mesh one refinement finer, so not a mesh
+    artefact), and Newton cannot converge at a singular tangent; the coupled shape, whose traction
+    follows the shape, need not sit there. Returns ``(shape, applied load)``."""
+    try:
+        return disc.solve(load, initial=previous_shape), load
+    except RuntimeError as exc:
+        failure = exc
+    base_cos = 0.0 if previous_load is None else previous_load.cos
+    base_sin = 0.0 if previous_load is None else previous_load.sin
+    for weight in (0.5, 0.25):
+        mixed = SurfaceLoad(base_cos + weight * (load.cos - base_cos),
+                            base_sin + weight * (load.sin - base_sin))
+        try:
+            return disc.solve(mixed, initial=previous_shape), mixed
+        except RuntimeError:
+            pass
+    raise failure
+
+
 def soft_state(domain_with, props, disc, centre, h, h_particle, dirichlet=None, inlet_field=None,
                far_field=False, surface=None, fluid_load=None, tol=1e-4, max_iter=12,
                include_dep=True):
@@ -145,7 +171,7 @@ def soft_state(domain_with, props, disc, centre, h, h_particle, dirichlet=None, 
     (surface change below ``tol`` particle radii between iterations)."""
     R = disc.radius
     cos, sin = surface if surface is not None else zero_surface()
-    shape = None
+    shape = applied = None
     converged = True
     for it in range(1, max_iter + 1):
         hole = geometry.fourier_hole(centre, R, cos, sin)
@@ -159,7 +185,7 @@ def soft_state(domain_with, props, disc, centre, h, h_particle, dirichlet=None, 
         load = load_from_points(hole, pts, f)
         if fluid_load is not None:
             load = SurfaceLoad(load.cos + fluid_load.cos, load.sin + fluid_load.sin)
-        shape = disc.solve(load, initial=shape)
+        shape, applied = _elastic_shape(disc, load, applied, shape)
         new_cos, new_sin = surface_modes(shape)
         change = float(np.abs(np.concatenate([new_cos - cos, new_sin - sin])).max()) / R
         if change < tol:

@@ -85,3 +85,22 @@ def test_net_force_and_torque_are_removed_and_reported():
 def test_bad_material_is_refused():
     with pytest.raises(ValueError, match="shear modulus"):
         NeoHookeanDisc(RADIUS, 0.0)
+
+
+def test_a_warm_start_outside_newtons_basin_falls_back_to_the_undeformed_disc():
+    """The load and warm start (the previous position's shape) of a campaign point where Newton
+    from that start, and the load continuation's last step, stalled at 6e-4 of the load (G =
+    16.9 Pa, r_p = 8.26 um, D = 0.068): the solve must still converge, to the shape a cold start
+    reaches (the same equilibrium, to 1e-9 R)."""
+    from pathlib import Path
+
+    from fullmodels.electrokinetic.elastic_disc import DiscShape
+
+    with np.load(Path(__file__).parent / "data" / "disc_stalled_load.npz", allow_pickle=False) as z:
+        load = SurfaceLoad(z["cos"], z["sin"])
+        disc = NeoHookeanDisc(float(z["radius"]), float(z["G"]))
+        warm = DiscShape(z["init_u"], z["init_p"], None, None, 0, None)
+    shape = disc.solve(load, initial=warm)
+    cold = disc.solve(load)
+    assert np.abs(shape.displacement - cold.displacement).max() < 1e-9 * disc.radius
+    assert shape.taylor_deformation(disc.radius) == pytest.approx(0.0680, abs=1e-3)
