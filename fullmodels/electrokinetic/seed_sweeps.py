@@ -20,6 +20,7 @@ Recorded output: docs/electrokinetic.md, "Seed sweeps". Each run is one
 """
 import argparse
 import json
+import math
 import sys
 from concurrent.futures import ProcessPoolExecutor
 
@@ -42,10 +43,16 @@ def _one(run):
     from .campaign_point import run_point
 
     sweep, G, E, r1, r2 = run
-    r = run_point({"field": E, "r1": r1, "r2": r2, "particle_radius": RADIUS, "shear_modulus": G,
-                   "start_x": -r1 - UPSTREAM, "start_y": RADIUS + GAP})
-    return {"sweep": sweep, "shear_modulus_Pa": G, "field_V_per_m": E, "r1_m": r1, "r2_m": r2,
-            "outlet": r["outlet"], "exit_position_m": r["exit_position_m"],
+    row = {"sweep": sweep, "shear_modulus_Pa": G, "field_V_per_m": E, "r1_m": r1, "r2_m": r2}
+    try:
+        r = run_point({"field": E, "r1": r1, "r2": r2, "particle_radius": RADIUS,
+                       "shear_modulus": G, "start_x": -r1 - UPSTREAM, "start_y": RADIUS + GAP})
+    except RuntimeError as exc:         # a run the model cannot finish is a row, not the end
+        return {**row, "outlet": "failed", "exit_position_m": math.nan,
+                "max_deformation": math.nan, "wall_time_s": math.nan, "error": str(exc)}
+    print(f"{sweep} G={G:g} Pa E={E / 1e3:g} kV/m r1={r1 * 1e6:g} um: {r['outlet']} "
+          f"{r['exit_position_m'] * 1e6:.1f} um", file=sys.stderr, flush=True)
+    return {**row, "outlet": r["outlet"], "exit_position_m": r["exit_position_m"],
             "max_deformation": r["max_deformation"], "wall_time_s": r["wall_time_s"]}
 
 
@@ -55,7 +62,7 @@ def pairs(rows):
     out = []
     for E, r1, r2 in sorted({(r["field_V_per_m"], r["r1_m"], r["r2_m"]) for r in rows}):
         soft, stiff = key.get((E, r1, r2, PAIR[0])), key.get((E, r1, r2, PAIR[1]))
-        if soft and stiff:
+        if soft and stiff and "failed" not in (soft["outlet"], stiff["outlet"]):
             out.append({"field_V_per_m": E, "r1_m": r1, "r2_m": r2, "outlets": [soft["outlet"],
                         stiff["outlet"]], "separated": soft["outlet"] != stiff["outlet"],
                         "exit_difference_m": stiff["exit_position_m"] - soft["exit_position_m"]})
