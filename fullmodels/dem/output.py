@@ -115,7 +115,7 @@ def write_vtk(res, path, surfaces=()):
     ``particle`` and ``velocity``; ``surfaces``: walls to draw beside them, ``(name, triangles
     (nt, 3, 3))`` each, as triangles whose points have ``particle`` = -1 - the surface's index
     (time -1, velocity 0). A path ending in ``.vtp`` gets VTK's XML PolyData (ASCII), any other
-    legacy VTK POLYDATA; ParaView opens both, meshio reads the legacy one."""
+    legacy VTK POLYDATA; ParaView opens both (meshio reads neither: it has no POLYDATA reader)."""
     P, V, time, particle, lines, polys = _polydata(res, surfaces)
     if Path(path).suffix.lower() == ".vtp":
         return _atomic_write(path, lambda f: _write_vtp(f, P, V, time, particle, lines, polys))
