@@ -56,11 +56,11 @@ SEED_POINTS = [{"shear_modulus": G, "field": 30e3, "r1": 60e-6, "particle_radius
 def register_electrokinetic():
     return register(CampaignSpec(
         name="electrokinetic", model=MODEL, adapter=SorterPoint(), domain=DOMAIN,
-        plans={"quick": PlanChoice(lambda: SEED_POINTS + sobol(DOMAIN, 8, seed=3)[:6], None,
-                                   "the seed's fig. 4 pair + 6 Sobol' points"),
+        plans={"quick": PlanChoice(lambda: SEED_POINTS + sobol(DOMAIN, 8, seed=3), None,
+                                   "the seed's fig. 4 pair + 8 Sobol' points"),
                # the Sobol' prefixes nest: the quick plan's records are the default's first points
-               "default": PlanChoice(lambda: SEED_POINTS + sobol(DOMAIN, 8, seed=3), None,
-                                     "the seed's fig. 4 pair + 8 Sobol' points")},
+               "default": PlanChoice(lambda: SEED_POINTS + sobol(DOMAIN, 50, seed=3, exact=True), None,
+                                     "the seed's fig. 4 pair + 50 Sobol' points")},
         fitter=fit_campaign, surrogate=surrogate,
         holdout=lambda n, seed: latin_hypercube(DOMAIN, n, seed=20_000 + seed),
         compare=("exit_position_m",), artifact_name="electrokinetic",
