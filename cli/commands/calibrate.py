@@ -1,4 +1,6 @@
 """partrom calibrate: run a calibration campaign and fit its surrogate artifact."""
+from ._campaigns import LISTED
+
 NAME = "calibrate"
 HELP = "run a calibration campaign (full model over a plan) and fit its artifact"
 DESCRIPTION = HELP + """
@@ -15,8 +17,8 @@ model version they were computed with (campaign.json); when that is older than t
 artifact carries the older version and a warning says so. Records of earlier releases (keyed by
 an entry-point string) are re-keyed in place by --resume and --refit.
 
-Campaigns: migration, pump-peristaltic, pump-gear, electrokinetic, mill, spiral-pump. Exit 0 when every point ran and the artifact
-was written, 1 otherwise."""
+Campaigns: """ + LISTED + """. Exit 0 when every point ran and the artifact was written, 1
+otherwise."""
 EPILOG = """examples:
   partrom calibrate migration --plan quick --out runs/migration-quick --workers 2
   partrom calibrate pump-peristaltic --plan default --out runs/pp --dask-local 2
@@ -25,9 +27,7 @@ EPILOG = """examples:
 
 
 def add_args(p):
-    p.add_argument("name", metavar="NAME", help="campaign name (migration, pump-peristaltic, "
-                   "pump-gear, electrokinetic, mill, "
-                   "spiral-pump, inertial-lift)")
+    p.add_argument("name", metavar="NAME", help=f"campaign name ({LISTED})")
     p.add_argument("--plan", choices=("quick", "default"), default="quick",
                    help="sampling plan (default: quick)")
     p.add_argument("--out", metavar="DIR", required=True, help="campaign directory")

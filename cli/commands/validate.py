@@ -1,4 +1,6 @@
 """partrom validate: surrogate against fresh full-model runs."""
+from ._campaigns import LISTED
+
 NAME = "validate"
 HELP = "compare a surrogate artifact with the full model at fresh held-out points"
 DESCRIPTION = HELP + """
@@ -13,8 +15,7 @@ EPILOG = """examples:
 
 
 def add_args(p):
-    p.add_argument("name", metavar="NAME", help="campaign name (migration, pump-peristaltic, "
-                   "pump-gear, electrokinetic, mill, inertial-lift)")
+    p.add_argument("name", metavar="NAME", help=f"campaign name ({LISTED})")
     p.add_argument("--artifact", metavar="PATH", help="artifact to check (default: shipped NAME)")
     p.add_argument("--holdout", metavar="N", default="8", help="fresh points (default 8)")
     p.add_argument("--seed", metavar="S", default="0", help="seed of the fresh points")

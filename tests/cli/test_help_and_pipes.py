@@ -45,3 +45,17 @@ def test_closed_pipe_ends_quietly():
     p.stderr.close()
     assert "Traceback" not in err and "BrokenPipeError" not in err, err
     assert p.returncode == 141
+
+
+def test_calibrate_and_validate_help_list_every_registered_campaign():
+    from calibration import registry
+    from cli.commands import _campaigns, calibrate, validate
+
+    assert set(_campaigns.CAMPAIGNS) == set(registry.names())
+    assert _campaigns.LISTED in calibrate.DESCRIPTION
+    for command in (calibrate, validate):
+        import argparse
+
+        parser = argparse.ArgumentParser()
+        command.add_args(parser)
+        assert _campaigns.LISTED in " ".join(parser.format_help().split())
