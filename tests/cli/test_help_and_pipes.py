@@ -51,7 +51,9 @@ def test_calibrate_and_validate_help_list_every_registered_campaign():
     from calibration import registry
     from cli.commands import _campaigns, calibrate, validate
 
-    assert set(_campaigns.CAMPAIGNS) == set(registry.names())
+    # other tests of the same process register the stand-ins of calibration.toy_models
+    shipped = {n for n in registry.names() if not n.startswith("toy-")}
+    assert set(_campaigns.CAMPAIGNS) == shipped
     assert _campaigns.LISTED in calibrate.DESCRIPTION
     for command in (calibrate, validate):
         import argparse
