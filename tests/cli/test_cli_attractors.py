@@ -11,6 +11,8 @@ from pathlib import Path
 
 import pytest
 
+from subprocess_cli import partrom
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -19,14 +21,6 @@ def lift(tmp_path_factory):
     from calibration.toy_models import build_lift_stand_in
 
     return str(build_lift_stand_in(tmp_path_factory.mktemp("lift")))
-
-
-def partrom(*args):
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    p = subprocess.run([sys.executable, "-m", "cli.main", *args], capture_output=True, text=True,
-                       cwd=ROOT, env=env, timeout=120)
-    assert "Traceback" not in p.stderr, p.stderr
-    return p
 
 
 def test_json_keys_and_a_dominant_lift(lift):

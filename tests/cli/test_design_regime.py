@@ -2,23 +2,12 @@
 the deformability drift, the regime, the density option, and text rounded to the error bar
 (shipped migration artifact, as a user runs them)."""
 import json
-import os
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from subprocess_cli import partrom
+
 KEYS = ("reynolds_channel", "reynolds_particle", "inertial_to_deformability_ratio", "regime")
-
-
-def partrom(*args):
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    p = subprocess.run([sys.executable, "-m", "cli.main", *args], capture_output=True, text=True,
-                       cwd=ROOT, env=env, timeout=120)
-    assert "Traceback" not in p.stderr, p.stderr
-    return p
 
 
 WATER_QUICK = ["focus", "--height", "50um", "--diameter", "10um", "--shear-modulus", "1kPa",
